@@ -1,0 +1,41 @@
+cmake_minimum_required(VERSION 3.20)
+project(zrak VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+# Kernels target OpenCL 1.2 (NVIDIA's level); the host headers must agree.
+add_compile_definitions(CL_TARGET_OPENCL_VERSION=120)
+
+find_package(Threads REQUIRED)
+find_package(OpenCL REQUIRED)
+find_package(glm REQUIRED)
+find_package(assimp REQUIRED)
+find_package(OpenImageIO REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(embree 3 QUIET)
+if(embree_FOUND)
+  message(STATUS "zrak: Embree ${embree_VERSION} found: reference traversal and benchmarks enabled")
+else()
+  message(STATUS "zrak: Embree not found: tests and bench run without the Embree reference")
+endif()
+
+enable_testing()
+
+add_subdirectory(kernels)  # before host/: defines ZRAK_EMBEDDED_KERNELS_CPP
+add_subdirectory(host)
+add_subdirectory(tools)
+add_subdirectory(tests)

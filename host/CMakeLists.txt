@@ -1,0 +1,32 @@
+# zrak_core: everything on the host that needs no OpenCL (tests of it link no OpenCL).
+add_library(zrak_core STATIC
+  core/log.cpp
+  core/image_io.cpp
+  scene/mesh.cpp
+  accel/triangle_wald.cpp
+  accel/kdtree_builder.cpp
+  accel/kdtree_traverse.cpp
+  device/flatten.cpp
+  device/layout_check.cpp
+  render/ray_sets.cpp
+)
+target_include_directories(zrak_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(zrak_core PUBLIC glm::glm assimp::assimp OpenImageIO::OpenImageIO Threads::Threads)
+
+# zrak_embree: Embree 3 as a reference, only for tests and benchmarks.
+if(embree_FOUND)
+  add_library(zrak_embree STATIC accel/embree_reference.cpp)
+  target_link_libraries(zrak_embree PUBLIC zrak_core embree)
+  target_compile_definitions(zrak_embree PUBLIC ZRAK_HAVE_EMBREE=1)
+endif()
+
+# zrak_cl: the OpenCL layer, the embedded kernels and the device-side ray queries.
+add_library(zrak_cl STATIC
+  cl/error.cpp
+  cl/context.cpp
+  cl/program.cpp
+  cl/kernel_source.cpp
+  render/ray_tracer.cpp
+  ${ZRAK_EMBEDDED_KERNELS_CPP}
+)
+target_link_libraries(zrak_cl PUBLIC zrak_core OpenCL::OpenCL)

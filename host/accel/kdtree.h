@@ -1,0 +1,77 @@
+// The SAH kd-tree: what a tree is and how to build and query one on the host.
+//
+//   Mesh mesh = load_mesh("bunny.ply");
+//   KdTree tree = build_kdtree(mesh);                 // SAH, perfect splits, parallel
+//   std::vector<DevTriAccel> tris = flatten_triangles(mesh);
+//   DevHit hit = kd_closest(tree, tris.data(), ray);  // CPU reference traversal
+//
+// Tunables (KdBuildOptions):
+//   traversal_cost, intersect_cost  SAH constants; a split must beat intersect_cost * N
+//   empty_bonus                     cost discount for a split that cuts off empty space
+//   max_depth                       0 = 8 + 1.3 log2(N), never above ZK_KD_MAX_DEPTH
+//   exact_below                     nodes with fewer references sweep all exact split
+//                                   candidates; bigger ones use binned SAH
+//   bins                            bins per axis for the binned nodes
+//   parallel                        build subtrees on all cores
+//
+// Nodes use the 8-byte device layout DevKdNode directly: the CPU reference then walks the
+// very bytes the device gets, and flattening copies nothing (DESIGN §3).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "host/core/math.h"
+#include "host/scene/mesh.h"
+#include "kernels/shared/zrak_shared.h"
+
+namespace zrak {
+
+struct KdBuildOptions {
+  float traversal_cost = 1.0f;
+  float intersect_cost = 1.2f;
+  float empty_bonus = 0.5f;
+  int max_depth = 0;
+  int exact_below = 256;
+  int bins = 32;
+  bool parallel = true;
+};
+
+struct KdBuildStats {
+  size_t triangles = 0;        // triangles in the tree (degenerate ones left out)
+  size_t nodes = 0;
+  size_t leaves = 0;
+  size_t empty_leaves = 0;
+  size_t references = 0;       // leaf entries (a triangle in k leaves counts k times)
+  int depth = 0;               // deepest leaf (root = 0)
+  int max_depth = 0;           // the limit it was built under
+  double mean_leaf_triangles = 0.0;  // over non-empty leaves
+  double sah_cost = 0.0;       // expected cost of a random ray, in traversal_cost units
+  double build_ms = 0.0;
+};
+
+struct KdTree {
+  std::vector<DevKdNode> nodes;       // root = 0; below child = this + 1
+  std::vector<zk_u32> leaf_triangles; // leaf entries: triangle ids
+  Bounds3 bounds;                     // of the tree's triangles
+  KdBuildStats stats;
+};
+
+KdTree build_kdtree(const Mesh& mesh, const KdBuildOptions& options = {});
+
+// The exact bounds of triangle (a, b, c) clipped to `box` (empty bounds when they miss):
+// the "perfect split" clipping of Havran and Wald.
+Bounds3 clip_triangle_bounds(const Vec3& a, const Vec3& b, const Vec3& c, const Bounds3& box);
+
+std::string format_stats(const KdBuildStats& s);
+
+// --- CPU reference traversal (kdtree_traverse.cpp) ----------------------------------------
+// The same front-to-back stack traversal as kernels/lib/kdtree_traverse.cl.
+DevHit kd_closest(const KdTree& tree, const DevTriAccel* tris, const DevRay& ray);
+bool kd_any(const KdTree& tree, const DevTriAccel* tris, const DevRay& ray);
+
+// Every triangle, no tree: the reference the traversals are tested against.
+DevHit brute_closest(const DevTriAccel* tris, size_t count, const DevRay& ray);
+
+}  // namespace zrak

@@ -1,0 +1,78 @@
+// A typed device buffer: ClBuffer<T> holds `size()` elements of a trivially copyable T.
+#pragma once
+
+#include <CL/cl.h>
+
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "host/cl/context.h"
+#include "host/cl/error.h"
+#include "host/cl/handle.h"
+
+namespace zrak {
+
+template <typename T>
+class ClBuffer {
+  static_assert(std::is_trivially_copyable<T>::value, "device buffers hold trivially copyable types");
+
+ public:
+  ClBuffer() = default;
+  ClBuffer(const ClContext& cl, size_t count, cl_mem_flags flags = CL_MEM_READ_WRITE) {
+    allocate(cl, count, flags);
+  }
+
+  // Grows (never shrinks) the allocation to hold `count` elements; contents are undefined.
+  void reserve(const ClContext& cl, size_t count, cl_mem_flags flags = CL_MEM_READ_WRITE) {
+    if (!mem_ || count > capacity_) allocate(cl, count, flags);
+    size_ = count;
+  }
+
+  void upload(const ClContext& cl, const T* data, size_t count) {
+    reserve(cl, count);
+    if (count > 0)
+      ZK_CL_CHECK(clEnqueueWriteBuffer(cl.queue(), mem_.get(), CL_TRUE, 0, count * sizeof(T), data,
+                                       0, nullptr, nullptr));
+  }
+  void upload(const ClContext& cl, const std::vector<T>& data) { upload(cl, data.data(), data.size()); }
+
+  void download(const ClContext& cl, T* out, size_t count) const {
+    ZK_ASSERT(count <= size_, "download past the end of a buffer");
+    if (count > 0)
+      ZK_CL_CHECK(clEnqueueReadBuffer(cl.queue(), mem_.get(), CL_TRUE, 0, count * sizeof(T), out, 0,
+                                      nullptr, nullptr));
+  }
+  std::vector<T> download(const ClContext& cl) const {
+    std::vector<T> out(size_);
+    download(cl, out.data(), size_);
+    return out;
+  }
+
+  cl_mem mem() const { return mem_.get(); }
+  size_t size() const { return size_; }
+  size_t bytes() const { return size_ * sizeof(T); }
+
+ private:
+  void allocate(const ClContext& cl, size_t count, cl_mem_flags flags) {
+    // OpenCL forbids empty buffers; one element stands in for none.
+    const size_t bytes = (count > 0 ? count : 1) * sizeof(T);
+    if (bytes > cl.device().max_alloc_bytes)
+      throw Error("a device buffer of " + std::to_string(bytes) + " bytes exceeds the device's " +
+                  "maximum allocation of " + std::to_string(cl.device().max_alloc_bytes) +
+                  " bytes (" + cl.device().name + ")");
+    cl_int err = CL_SUCCESS;
+    cl_mem m = clCreateBuffer(cl.context(), flags, bytes, nullptr, &err);
+    if (err != CL_SUCCESS)
+      throw ClError(err, "clCreateBuffer of " + std::to_string(bytes) + " bytes on " + cl.device().name);
+    mem_.reset(m);
+    capacity_ = count > 0 ? count : 1;
+    size_ = count;
+  }
+
+  ClHandle<cl_mem> mem_;
+  size_t size_ = 0;
+  size_t capacity_ = 0;
+};
+
+}  // namespace zrak

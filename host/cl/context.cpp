@@ -1,0 +1,165 @@
+#include "host/cl/context.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cstdlib>
+#include <sstream>
+
+#include "host/cl/error.h"
+#include "host/cl/program.h"
+#include "host/core/check.h"
+
+namespace zrak {
+namespace {
+
+std::string platform_string(cl_platform_id p, cl_platform_info what) {
+  size_t n = 0;
+  ZK_CL_CHECK(clGetPlatformInfo(p, what, 0, nullptr, &n));
+  std::string s(n, '\0');
+  ZK_CL_CHECK(clGetPlatformInfo(p, what, n, s.data(), nullptr));
+  while (!s.empty() && (s.back() == '\0' || s.back() == ' ')) s.pop_back();
+  return s;
+}
+
+std::string device_string(cl_device_id d, cl_device_info what) {
+  size_t n = 0;
+  ZK_CL_CHECK(clGetDeviceInfo(d, what, 0, nullptr, &n));
+  std::string s(n, '\0');
+  ZK_CL_CHECK(clGetDeviceInfo(d, what, n, s.data(), nullptr));
+  while (!s.empty() && (s.back() == '\0' || s.back() == ' ')) s.pop_back();
+  return s;
+}
+
+template <typename T>
+T device_value(cl_device_id d, cl_device_info what) {
+  T v{};
+  ZK_CL_CHECK(clGetDeviceInfo(d, what, sizeof v, &v, nullptr));
+  return v;
+}
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
+  return s;
+}
+
+const char* kInstallHint =
+    "install an OpenCL driver; for the CPU: apt-get install pocl-opencl-icd ocl-icd-opencl-dev "
+    "(then `zrak devices` or `clinfo` should list it)";
+
+std::string list_for_message(const std::vector<DeviceInfo>& devices) {
+  std::ostringstream s;
+  for (const DeviceInfo& d : devices) s << "\n  " << d.summary();
+  return s.str();
+}
+
+}  // namespace
+
+std::string DeviceInfo::type_name() const {
+  if (type & CL_DEVICE_TYPE_GPU) return "GPU";
+  if (type & CL_DEVICE_TYPE_CPU) return "CPU";
+  if (type & CL_DEVICE_TYPE_ACCELERATOR) return "accelerator";
+  return "other";
+}
+
+std::string DeviceInfo::summary() const {
+  return std::to_string(index) + ": " + name + " [" + type_name() + "] (" + platform_name + ", " +
+         version + ")";
+}
+
+std::vector<DeviceInfo> list_devices() {
+  cl_uint num_platforms = 0;
+  const cl_int err = clGetPlatformIDs(0, nullptr, &num_platforms);
+  if (err == -1001 /* CL_PLATFORM_NOT_FOUND_KHR */ || (err == CL_SUCCESS && num_platforms == 0))
+    throw Error(std::string("no OpenCL platform found: ") + kInstallHint);
+  if (err != CL_SUCCESS) throw ClError(err, "clGetPlatformIDs (listing OpenCL platforms)");
+
+  std::vector<cl_platform_id> platforms(num_platforms);
+  ZK_CL_CHECK(clGetPlatformIDs(num_platforms, platforms.data(), nullptr));
+
+  std::vector<DeviceInfo> out;
+  for (cl_platform_id p : platforms) {
+    cl_uint n = 0;
+    if (clGetDeviceIDs(p, CL_DEVICE_TYPE_ALL, 0, nullptr, &n) != CL_SUCCESS || n == 0) continue;
+    std::vector<cl_device_id> ids(n);
+    ZK_CL_CHECK(clGetDeviceIDs(p, CL_DEVICE_TYPE_ALL, n, ids.data(), nullptr));
+    for (cl_device_id id : ids) {
+      DeviceInfo d;
+      d.index = static_cast<int>(out.size());
+      d.platform = p;
+      d.device = id;
+      d.platform_name = platform_string(p, CL_PLATFORM_NAME);
+      d.platform_version = platform_string(p, CL_PLATFORM_VERSION);
+      d.name = device_string(id, CL_DEVICE_NAME);
+      d.vendor = device_string(id, CL_DEVICE_VENDOR);
+      d.version = device_string(id, CL_DEVICE_VERSION);
+      d.driver_version = device_string(id, CL_DRIVER_VERSION);
+      d.c_version = device_string(id, CL_DEVICE_OPENCL_C_VERSION);
+      d.type = device_value<cl_device_type>(id, CL_DEVICE_TYPE);
+      d.compute_units = device_value<cl_uint>(id, CL_DEVICE_MAX_COMPUTE_UNITS);
+      d.global_mem_bytes = device_value<cl_ulong>(id, CL_DEVICE_GLOBAL_MEM_SIZE);
+      d.max_alloc_bytes = device_value<cl_ulong>(id, CL_DEVICE_MAX_MEM_ALLOC_SIZE);
+      d.max_work_group_size = device_value<size_t>(id, CL_DEVICE_MAX_WORK_GROUP_SIZE);
+      out.push_back(d);
+    }
+  }
+  if (out.empty())
+    throw Error("OpenCL platform(s) found (" + std::to_string(num_platforms) +
+                ") but no device on any of them: " + kInstallHint);
+  return out;
+}
+
+DeviceInfo select_device(const std::string& spec_arg) {
+  const std::vector<DeviceInfo> devices = list_devices();
+  std::string spec = spec_arg;
+  std::string origin = "--device";
+  if (spec.empty()) {
+    if (const char* env = std::getenv("ZRAK_DEVICE"); env != nullptr && *env != '\0') {
+      spec = env;
+      origin = "ZRAK_DEVICE";
+    }
+  }
+  if (spec.empty()) {
+    for (const DeviceInfo& d : devices)
+      if (d.type & CL_DEVICE_TYPE_GPU) return d;
+    return devices.front();
+  }
+  const bool numeric = std::all_of(spec.begin(), spec.end(), [](unsigned char c) { return std::isdigit(c); });
+  if (numeric) {
+    const long i = std::strtol(spec.c_str(), nullptr, 10);
+    if (i >= 0 && i < static_cast<long>(devices.size())) return devices[static_cast<size_t>(i)];
+    throw Error(origin + " " + spec + ": no device with that index; found:" + list_for_message(devices));
+  }
+  const std::string needle = lower(spec);
+  for (const DeviceInfo& d : devices)
+    if (lower(d.platform_name + " " + d.name + " " + d.vendor).find(needle) != std::string::npos) return d;
+  throw Error(origin + " '" + spec + "': no device name contains it; found:" + list_for_message(devices));
+}
+
+ClContext::ClContext(const DeviceInfo& device) : device_(device) {
+  cl_int err = CL_SUCCESS;
+  const cl_context_properties props[] = {CL_CONTEXT_PLATFORM,
+                                         reinterpret_cast<cl_context_properties>(device.platform), 0};
+  context_.reset(clCreateContext(props, 1, &device_.device, nullptr, nullptr, &err));
+  if (err != CL_SUCCESS) throw ClError(err, "clCreateContext on " + device_.name);
+  // clCreateCommandQueue is deprecated in 2.0 but is the 1.2 call every driver has.
+#if defined(__GNUC__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wdeprecated-declarations"
+#endif
+  queue_.reset(clCreateCommandQueue(context_.get(), device_.device, CL_QUEUE_PROFILING_ENABLE, &err));
+#if defined(__GNUC__)
+#pragma GCC diagnostic pop
+#endif
+  if (err != CL_SUCCESS) throw ClError(err, "clCreateCommandQueue on " + device_.name);
+}
+
+ClContext::~ClContext() = default;
+
+void ClContext::finish() const { ZK_CL_CHECK(clFinish(queue_.get())); }
+
+Program& ClContext::program() {
+  if (!program_) program_ = std::make_unique<Program>(*this, kernel_program_source(), kernel_build_options());
+  return *program_;
+}
+
+}  // namespace zrak

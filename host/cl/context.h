@@ -1,0 +1,65 @@
+// OpenCL platforms and devices: enumeration, choice (--device / ZRAK_DEVICE), and the
+// context + in-order profiling queue everything else runs on.
+#pragma once
+
+#include <CL/cl.h>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "host/cl/handle.h"
+
+namespace zrak {
+
+struct DeviceInfo {
+  int index = -1;  // position in list_devices(), over all platforms
+  cl_platform_id platform = nullptr;
+  cl_device_id device = nullptr;
+  std::string platform_name, platform_version;
+  std::string name, vendor, version, driver_version, c_version;
+  cl_device_type type = 0;
+  uint32_t compute_units = 0;
+  uint64_t global_mem_bytes = 0;
+  uint64_t max_alloc_bytes = 0;
+  size_t max_work_group_size = 0;
+
+  std::string type_name() const;  // "CPU", "GPU", "accelerator"
+  std::string summary() const;    // "0: NVIDIA H100 (NVIDIA CUDA, OpenCL 3.0 CUDA)"
+};
+
+// Every device of every platform. Throws zrak::Error naming what was found (nothing) and
+// how to install PoCL when there is no platform.
+std::vector<DeviceInfo> list_devices();
+
+// `spec` is "" (then ZRAK_DEVICE, then the first GPU, else the first device), an index
+// into list_devices(), or a case-insensitive substring of "platform device" names.
+// Throws zrak::Error listing the devices found when nothing matches.
+DeviceInfo select_device(const std::string& spec);
+
+class Program;
+
+class ClContext {
+ public:
+  explicit ClContext(const DeviceInfo& device);
+  ~ClContext();
+  ClContext(const ClContext&) = delete;
+  ClContext& operator=(const ClContext&) = delete;
+
+  const DeviceInfo& device() const { return device_; }
+  cl_context context() const { return context_.get(); }
+  cl_command_queue queue() const { return queue_.get(); }
+  void finish() const;
+
+  // zrak's kernel program (kernels/zrak.cl), built on first use, from the cache if it can.
+  Program& program();
+
+ private:
+  DeviceInfo device_;
+  ClHandle<cl_context> context_;
+  ClHandle<cl_command_queue> queue_;
+  std::unique_ptr<Program> program_;
+};
+
+}  // namespace zrak

@@ -1,0 +1,18 @@
+// Image files through OpenImageIO.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace zrak {
+
+// Writes linear float RGB (3 floats per pixel, rows top to bottom): 8-bit sRGB for PNG/JPEG/
+// TGA/PPM, float for EXR/HDR. Written under a temporary name beside `path` and renamed, so an
+// existing file is replaced only by a complete new image. Throws zrak::Error naming the file.
+void write_image(const std::string& path, int width, int height, const std::vector<float>& rgb);
+
+// Reads any image OpenImageIO reads as float RGB (sRGB files are decoded to linear).
+// Throws zrak::InputError naming the file.
+std::vector<float> read_image(const std::string& path, int& width, int& height);
+
+}  // namespace zrak

@@ -1,0 +1,57 @@
+// GLM aliases and the few geometric helpers the host shares.
+#pragma once
+
+#include <glm/glm.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace zrak {
+
+using Vec2 = glm::vec2;
+using Vec3 = glm::vec3;
+using Vec4 = glm::vec4;
+using DVec3 = glm::dvec3;
+using Mat4 = glm::mat4;
+
+constexpr float kInfinity = std::numeric_limits<float>::infinity();
+
+struct Bounds3 {
+  Vec3 min{kInfinity};
+  Vec3 max{-kInfinity};
+
+  bool empty() const { return min.x > max.x || min.y > max.y || min.z > max.z; }
+  void extend(const Vec3& p) {
+    min = glm::min(min, p);
+    max = glm::max(max, p);
+  }
+  void extend(const Bounds3& b) {
+    min = glm::min(min, b.min);
+    max = glm::max(max, b.max);
+  }
+  Vec3 extent() const { return max - min; }
+  Vec3 center() const { return 0.5f * (min + max); }
+  float surface_area() const {
+    if (empty()) return 0.0f;
+    const Vec3 e = extent();
+    return 2.0f * (e.x * e.y + e.y * e.z + e.z * e.x);
+  }
+  int longest_axis() const {
+    const Vec3 e = extent();
+    return e.x >= e.y && e.x >= e.z ? 0 : (e.y >= e.z ? 1 : 2);
+  }
+};
+
+inline Bounds3 intersect(const Bounds3& a, const Bounds3& b) {
+  Bounds3 r;
+  r.min = glm::max(a.min, b.min);
+  r.max = glm::min(a.max, b.max);
+  return r;
+}
+
+inline bool is_finite(const Vec3& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+}  // namespace zrak

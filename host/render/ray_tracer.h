@@ -1,0 +1,51 @@
+// zrak as an intersection engine: a mesh's kd-tree on an OpenCL device, queried with
+// batches of rays. This is the ray-query interface behind `zrak trace` and `zrak bench`.
+//
+//   ClContext cl(select_device(""));
+//   RayTracer tracer(cl, mesh, tree);
+//   std::vector<DevHit> hits = tracer.closest(rays);       // t, id (ZK_MISS), u, v
+//   std::vector<zk_u32> blocked = tracer.occluded(rays);   // 1 = something in [tmin, tmax]
+//
+// For timing without transfers: upload_rays(), then run_closest()/run_occluded() return
+// the seconds from enqueue to finish, then download_hits()/download_occluded().
+#pragma once
+
+#include <vector>
+
+#include "host/accel/kdtree.h"
+#include "host/cl/buffer.h"
+#include "host/cl/context.h"
+#include "host/cl/program.h"
+#include "host/scene/mesh.h"
+#include "kernels/shared/zrak_shared.h"
+
+namespace zrak {
+
+class RayTracer {
+ public:
+  RayTracer(ClContext& cl, const Mesh& mesh, const KdTree& tree);
+
+  std::vector<DevHit> closest(const std::vector<DevRay>& rays);
+  std::vector<zk_u32> occluded(const std::vector<DevRay>& rays);
+
+  void upload_rays(const std::vector<DevRay>& rays);
+  double run_closest();   // seconds
+  double run_occluded();  // seconds
+  std::vector<DevHit> download_hits();
+  std::vector<zk_u32> download_occluded();
+
+ private:
+  ClContext& cl_;
+  Kernel closest_kernel_;
+  Kernel any_kernel_;
+  ClBuffer<DevKdNode> nodes_;
+  ClBuffer<zk_u32> leaf_triangles_;
+  ClBuffer<DevTriAccel> triangles_;
+  DevKdInfo info_;
+  ClBuffer<DevRay> rays_;
+  ClBuffer<DevHit> hits_;
+  ClBuffer<zk_u32> occluded_;
+  zk_u32 ray_count_ = 0;
+};
+
+}  // namespace zrak

@@ -1,0 +1,46 @@
+// Triangle meshes and their loaders: any file Assimp reads (OBJ, PLY, 3DS, glTF, …) and
+// zrak's raw `.tri` format (little-endian float32, 9 per triangle: v0 v1 v2; id = index).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "host/core/math.h"
+
+namespace zrak {
+
+struct Mesh {
+  std::string source;                 // the file it was loaded from ("" when built in code)
+  std::vector<Vec3> positions;
+  std::vector<Vec3> normals;          // per vertex; empty when the file has none (.tri)
+  std::vector<Vec2> uvs;              // per vertex; empty when the file has none
+  std::vector<glm::uvec3> triangles;  // vertex indices; triangle id = index here
+
+  // Zero-area triangles keep their id (so ids stay file positions) but are never hit:
+  // the kd-tree leaves them out. Counted at load.
+  size_t degenerate_count = 0;
+
+  size_t triangle_count() const { return triangles.size(); }
+  Vec3 vertex(size_t tri, int k) const { return positions[triangles[tri][k]]; }
+  Bounds3 bounds() const;
+};
+
+// A triangle of zero area (or with coincident vertices): the cross product of two edges is 0.
+bool is_degenerate(const Vec3& a, const Vec3& b, const Vec3& c);
+
+// Counts degenerate triangles into mesh.degenerate_count and checks every position is
+// finite; throws InputError("FILE: vertex N ... is not finite") otherwise.
+void validate_mesh(Mesh& mesh);
+
+// Loads by extension: `.tri` raw, anything else through Assimp (triangulated; per-vertex
+// normals and UVs kept; smooth normals generated where the file has none). Every failure is
+// a zrak::InputError naming the file: unreadable, malformed, no triangles, non-finite vertex.
+Mesh load_mesh(const std::string& path);
+
+Mesh load_tri(const std::string& path);
+void save_tri(const std::string& path, const Mesh& mesh);
+
+}  // namespace zrak

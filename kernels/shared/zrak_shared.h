@@ -1,0 +1,149 @@
+/* zrak_shared.h — THE one header read by both the C++ host and the OpenCL C kernels.
+ *
+ * Every struct that crosses to the device is defined here, once, and named Dev….
+ * Rules (DESIGN §3): no float3, bool, size_t, pointers, bit-fields or enum-typed fields;
+ * padding is a named field; every field carries its byte offset. The host checks size,
+ * alignment and every offset with static_assert (host/device/layout_check.cpp); the device
+ * writes the same numbers from the `probe_layout` kernel and a [cl] test compares them.
+ */
+#ifndef ZRAK_SHARED_H
+#define ZRAK_SHARED_H
+
+#ifdef __OPENCL_C_VERSION__
+typedef uint zk_u32;
+typedef int zk_i32;
+typedef float zk_f32;
+typedef float4 zk_f4;
+#define ZK_INLINE inline
+#define ZK_AS_FLOAT(u) as_float(u)
+#define ZK_AS_U32(f) as_uint(f)
+#else
+#include <cstdint>
+#include <cstring>
+typedef uint32_t zk_u32;
+typedef int32_t zk_i32;
+typedef float zk_f32;
+/* Matches OpenCL's float4: 16 bytes, 16-byte aligned. */
+struct alignas(16) zk_f4 {
+  float x, y, z, w;
+};
+#define ZK_INLINE inline
+static inline float zk_as_float_(zk_u32 u) {
+  float f;
+  std::memcpy(&f, &u, sizeof f);
+  return f;
+}
+static inline zk_u32 zk_as_u32_(float f) {
+  zk_u32 u;
+  std::memcpy(&u, &f, sizeof u);
+  return u;
+}
+#define ZK_AS_FLOAT(u) zk_as_float_(u)
+#define ZK_AS_U32(f) zk_as_u32_(f)
+#endif
+
+/* The deepest kd-tree the builder may make; the device traversal stack has this many
+ * entries. The builder asserts it (host/accel/kdtree_builder.cpp). */
+#define ZK_KD_MAX_DEPTH 48
+
+/* Triangle id of a ray that hit nothing. */
+#define ZK_MISS 0xFFFFFFFFu
+
+/* ---------------------------------------------------------------------------------------
+ * kd-tree node, 8 bytes (pbrt's layout).
+ *   interior: word0 = split position (float bits); word1 = axis (bits 0-1: 0 x, 1 y, 2 z)
+ *             | index of the child above the split << 2. The child below is this node + 1.
+ *   leaf:     word0 = offset of the first entry in the leaf triangle-index list;
+ *             word1 = 3 | triangle count << 2.
+ * Decode only with the zk_node_* helpers below.
+ * ------------------------------------------------------------------------------------- */
+typedef struct DevKdNode {
+  zk_u32 word0; /* offset 0 */
+  zk_u32 word1; /* offset 4 */
+} DevKdNode;  /* total: 8 bytes */
+
+#define ZK_NODE_LEAF 3u
+
+static ZK_INLINE zk_u32 zk_node_axis(DevKdNode n) { return n.word1 & 3u; }
+static ZK_INLINE int zk_node_is_leaf(DevKdNode n) { return (n.word1 & 3u) == ZK_NODE_LEAF; }
+static ZK_INLINE zk_f32 zk_node_split(DevKdNode n) { return ZK_AS_FLOAT(n.word0); }
+static ZK_INLINE zk_u32 zk_node_above_child(DevKdNode n) { return n.word1 >> 2; }
+static ZK_INLINE zk_u32 zk_node_prim_count(DevKdNode n) { return n.word1 >> 2; }
+static ZK_INLINE zk_u32 zk_node_prim_offset(DevKdNode n) { return n.word0; }
+
+static ZK_INLINE DevKdNode zk_make_interior(zk_u32 axis, zk_f32 split, zk_u32 above_child) {
+  DevKdNode n;
+  n.word0 = ZK_AS_U32(split);
+  n.word1 = axis | (above_child << 2);
+  return n;
+}
+static ZK_INLINE DevKdNode zk_make_leaf(zk_u32 prim_offset, zk_u32 prim_count) {
+  DevKdNode n;
+  n.word0 = prim_offset;
+  n.word1 = ZK_NODE_LEAF | (prim_count << 2);
+  return n;
+}
+
+/* ---------------------------------------------------------------------------------------
+ * Wald's precomputed triangle record (Wald 2004, §7.1), 48 bytes, indexed by triangle id.
+ * k is the dominant axis of the normal, u = (k+1)%3, v = (k+2)%3. With the hit point
+ * projected to (hu, hv):
+ *   t     = (n_d - o[k] - n_u*o[u] - n_v*o[v]) / (d[k] + n_u*d[u] + n_v*d[v])
+ *   beta  = hu*b_u + hv*b_v + b_d     (weight of vertex 1, Embree's u)
+ *   gamma = hu*c_u + hv*c_v + c_d     (weight of vertex 2, Embree's v)
+ * A degenerate triangle has k = 3 and never reports a hit.
+ * ------------------------------------------------------------------------------------- */
+typedef struct DevTriAccel {
+  zk_f4 n; /* offset  0: n_u, n_v, n_d, k (as uint bits) */
+  zk_f4 b; /* offset 16: b_u, b_v, b_d, pad */
+  zk_f4 c; /* offset 32: c_u, c_v, c_d, pad */
+} DevTriAccel; /* total: 48 bytes */
+
+/* ---------------------------------------------------------------------------------------
+ * Ray and hit records: exactly the records of `zrak trace`'s RAYS.bin and HITS.bin.
+ * ------------------------------------------------------------------------------------- */
+typedef struct DevRay {
+  zk_f4 org_tmin; /* offset  0: origin xyz, tmin */
+  zk_f4 dir_tmax; /* offset 16: direction xyz (need not be unit), tmax */
+} DevRay;         /* total: 32 bytes */
+
+typedef struct DevHit {
+  zk_f32 t;  /* offset  0: ray parameter of the closest hit */
+  zk_u32 id; /* offset  4: triangle id, ZK_MISS when nothing was hit */
+  zk_f32 u;  /* offset  8: barycentric weight of vertex 1 */
+  zk_f32 v;  /* offset 12: barycentric weight of vertex 2 */
+} DevHit;    /* total: 16 bytes */
+
+/* Bounds of a tree, passed to the traversal kernels. */
+typedef struct DevKdInfo {
+  zk_f4 bounds_min; /* offset  0: xyz, w = pad */
+  zk_f4 bounds_max; /* offset 16: xyz, w = pad */
+} DevKdInfo;        /* total: 32 bytes */
+
+/* ---------------------------------------------------------------------------------------
+ * The layout contract as data: ZK_LAYOUT(S, F) lists every struct above with its size and
+ * alignment, and every field with its offset. The host turns it into static_asserts
+ * (host/device/layout_check.cpp); the probe_layout kernel writes what the device compiler
+ * really made of each entry, and a [cl] test compares the two.
+ * ------------------------------------------------------------------------------------- */
+#define ZK_LAYOUT(S, F)             \
+  S(DevKdNode, 8, 4)                \
+  F(DevKdNode, word0, 0)            \
+  F(DevKdNode, word1, 4)            \
+  S(DevTriAccel, 48, 16)            \
+  F(DevTriAccel, n, 0)              \
+  F(DevTriAccel, b, 16)             \
+  F(DevTriAccel, c, 32)             \
+  S(DevRay, 32, 16)                 \
+  F(DevRay, org_tmin, 0)            \
+  F(DevRay, dir_tmax, 16)           \
+  S(DevHit, 16, 4)                  \
+  F(DevHit, t, 0)                   \
+  F(DevHit, id, 4)                  \
+  F(DevHit, u, 8)                   \
+  F(DevHit, v, 12)                  \
+  S(DevKdInfo, 32, 16)              \
+  F(DevKdInfo, bounds_min, 0)       \
+  F(DevKdInfo, bounds_max, 16)
+
+#endif /* ZRAK_SHARED_H */
