@@ -16,7 +16,8 @@ struct Mesh {
   std::string source;                 // the file it was loaded from ("" when built in code)
   std::vector<Vec3> positions;
   std::vector<Vec3> normals;          // per vertex; empty when the file has none (.tri)
-  std::vector<Vec2> uvs;              // per vertex; empty when the file has none
+  std::vector<Vec2> uvs;              // per vertex, as in the file (v = 0 at the image's bottom,
+                                      // OpenGL style); empty when the file has none
   std::vector<glm::uvec3> triangles;  // vertex indices; triangle id = index here
 
   // Zero-area triangles keep their id (so ids stay file positions) but are never hit:
@@ -28,11 +29,15 @@ struct Mesh {
   Bounds3 bounds() const;
 };
 
-// A triangle of zero area (or with coincident vertices): the cross product of two edges is 0.
+// A triangle of zero area (or with coincident vertices): the cross product of two edges is 0
+// relative to their lengths (sin of the angle between them <= 1e-6, computed in double).
 bool is_degenerate(const Vec3& a, const Vec3& b, const Vec3& c);
 
-// Counts degenerate triangles into mesh.degenerate_count and checks every position is
-// finite; throws InputError("FILE: vertex N ... is not finite") otherwise.
+// Counts degenerate triangles into mesh.degenerate_count and checks the mesh: indices in
+// range, one normal/UV per vertex or none, every position and UV finite; throws
+// InputError("FILE: vertex N (0-based) has a non-finite coordinate (x, y, z)") and the like.
+// Normals that are non-finite or of (near) zero length are recomputed from the triangles,
+// with a warning, rather than rejected: they carry no information the positions lack.
 void validate_mesh(Mesh& mesh);
 
 // Loads by extension: `.tri` raw, anything else through Assimp (triangulated; per-vertex
