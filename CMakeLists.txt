@@ -23,7 +23,10 @@ find_package(Threads REQUIRED)
 find_package(OpenCL REQUIRED)
 find_package(glm REQUIRED)
 find_package(assimp REQUIRED)
-find_package(OpenImageIO REQUIRED)
+# OpenImageIO through pkg-config: Debian 12's CMake package for it names OpenCV include
+# paths and tool binaries that a plain libopenimageio-dev install does not have.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(embree 3 QUIET)

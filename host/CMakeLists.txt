@@ -1,6 +1,7 @@
 # zrak_core: everything on the host that needs no OpenCL (tests of it link no OpenCL).
 add_library(zrak_core STATIC
   core/log.cpp
+  core/file_io.cpp
   core/image_io.cpp
   scene/mesh.cpp
   accel/triangle_wald.cpp
@@ -11,7 +12,7 @@ add_library(zrak_core STATIC
   render/ray_sets.cpp
 )
 target_include_directories(zrak_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(zrak_core PUBLIC glm::glm assimp::assimp OpenImageIO::OpenImageIO Threads::Threads)
+target_link_libraries(zrak_core PUBLIC glm::glm assimp::assimp PkgConfig::OIIO Threads::Threads)
 
 # zrak_embree: Embree 3 as a reference, only for tests and benchmarks.
 if(embree_FOUND)
@@ -30,3 +31,4 @@ add_library(zrak_cl STATIC
   ${ZRAK_EMBEDDED_KERNELS_CPP}
 )
 target_link_libraries(zrak_cl PUBLIC zrak_core OpenCL::OpenCL)
+add_dependencies(zrak_cl zrak_kernels)

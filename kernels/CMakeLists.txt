@@ -14,3 +14,5 @@ add_custom_command(
   COMMENT "Embedding OpenCL kernels"
   VERBATIM)
 set(ZRAK_EMBEDDED_KERNELS_CPP ${embedded} PARENT_SCOPE)
+# The rule lives in this directory; host/'s zrak_cl depends on this target to run it first.
+add_custom_target(zrak_kernels DEPENDS ${embedded})

@@ -2,6 +2,7 @@
 # Installs the Debian 12 packages zrak needs, only those that are missing.
 # As root it runs apt-get itself (apt-get update first: a fresh machine's lists are empty);
 # otherwise it prints the one command to run and fails.
+# is needed only because OpenImageIO's CMake package refers to its binaries.
 set -euo pipefail
 
 packages=(

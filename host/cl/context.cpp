@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "host/cl/error.h"
+#include "host/cl/kernel_source.h"
 #include "host/cl/program.h"
 #include "host/core/check.h"
 

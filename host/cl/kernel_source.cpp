@@ -1,6 +1,5 @@
 #include "host/cl/kernel_source.h"
 
-#include <cstdlib>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -51,17 +50,6 @@ std::string expand_kernel_source(const std::string& kernel_dir, const std::strin
   e.dir = kernel_dir;
   e.expand(entry, "", 0);
   return e.out.str();
-}
-
-std::string kernel_program_source() {
-  if (const char* dir = std::getenv("ZRAK_KERNEL_DIR"); dir != nullptr && *dir != '\0')
-    return expand_kernel_source(dir, "zrak.cl");
-  return embedded_kernel_source();
-}
-
-std::string kernel_build_options() {
-  // No fast-math: traversal relies on IEEE infinities for axis-parallel rays.
-  return "-cl-std=CL1.2";
 }
 
 }  // namespace zrak

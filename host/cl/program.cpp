@@ -11,6 +11,7 @@
 
 #include <unistd.h>
 
+#include "host/cl/kernel_source.h"
 #include "host/core/log.h"
 
 namespace zrak {
@@ -77,6 +78,19 @@ bool read_entry(const std::string& path, std::vector<unsigned char>& payload) {
 }
 
 }  // namespace
+
+// Defined here, not in kernel_source.cpp: that file is also built into the zrak_embed tool,
+// which has no embedded source to return.
+std::string kernel_program_source() {
+  if (const char* dir = std::getenv("ZRAK_KERNEL_DIR"); dir != nullptr && *dir != '\0')
+    return expand_kernel_source(dir, "zrak.cl");
+  return embedded_kernel_source();
+}
+
+std::string kernel_build_options() {
+  // No fast-math: traversal relies on IEEE infinities for axis-parallel rays.
+  return "-cl-std=CL1.2";
+}
 
 std::string program_cache_dir() {
   const char* off = std::getenv("ZRAK_NO_CACHE");

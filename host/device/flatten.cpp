@@ -1,0 +1,20 @@
+#include "host/device/flatten.h"
+
+#include "host/accel/triangle_wald.h"
+
+namespace zrak {
+
+std::vector<DevTriAccel> flatten_triangles(const Mesh& mesh) {
+  std::vector<DevTriAccel> out(mesh.triangle_count());
+  for (size_t i = 0; i < out.size(); ++i) out[i] = make_tri_accel(mesh.vertex(i, 0), mesh.vertex(i, 1), mesh.vertex(i, 2));
+  return out;
+}
+
+DevKdInfo flatten_kd_info(const KdTree& tree) {
+  DevKdInfo info{};
+  info.bounds_min = {tree.bounds.min.x, tree.bounds.min.y, tree.bounds.min.z, 0.0f};
+  info.bounds_max = {tree.bounds.max.x, tree.bounds.max.y, tree.bounds.max.z, 0.0f};
+  return info;
+}
+
+}  // namespace zrak

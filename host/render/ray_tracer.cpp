@@ -1,0 +1,59 @@
+#include "host/render/ray_tracer.h"
+
+#include <chrono>
+#include <limits>
+
+#include "host/device/flatten.h"
+
+namespace zrak {
+
+RayTracer::RayTracer(ClContext& cl, const Mesh& mesh, const KdTree& tree)
+    : cl_(cl),
+      closest_kernel_(cl.program(), "intersect_closest"),
+      any_kernel_(cl.program(), "intersect_any"),
+      info_(flatten_kd_info(tree)) {
+  nodes_.upload(cl_, tree.nodes);
+  leaf_triangles_.upload(cl_, tree.leaf_triangles);
+  triangles_.upload(cl_, flatten_triangles(mesh));
+}
+
+void RayTracer::upload_rays(const std::vector<DevRay>& rays) {
+  ZK_ASSERT(rays.size() <= std::numeric_limits<zk_u32>::max(), "more rays than a batch can index");
+  ray_count_ = static_cast<zk_u32>(rays.size());
+  rays_.upload(cl_, rays);
+}
+
+double RayTracer::run_closest() {
+  hits_.reserve(cl_, ray_count_);
+  closest_kernel_.set_args(rays_, hits_, ray_count_, nodes_, leaf_triangles_, triangles_, info_);
+  const auto t0 = std::chrono::steady_clock::now();
+  closest_kernel_.run(cl_, ray_count_);
+  cl_.finish();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+double RayTracer::run_occluded() {
+  occluded_.reserve(cl_, ray_count_);
+  any_kernel_.set_args(rays_, occluded_, ray_count_, nodes_, leaf_triangles_, triangles_, info_);
+  const auto t0 = std::chrono::steady_clock::now();
+  any_kernel_.run(cl_, ray_count_);
+  cl_.finish();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+std::vector<DevHit> RayTracer::download_hits() { return hits_.download(cl_); }
+std::vector<zk_u32> RayTracer::download_occluded() { return occluded_.download(cl_); }
+
+std::vector<DevHit> RayTracer::closest(const std::vector<DevRay>& rays) {
+  upload_rays(rays);
+  run_closest();
+  return download_hits();
+}
+
+std::vector<zk_u32> RayTracer::occluded(const std::vector<DevRay>& rays) {
+  upload_rays(rays);
+  run_occluded();
+  return download_occluded();
+}
+
+}  // namespace zrak

@@ -1,0 +1,16 @@
+/* zrak's OpenCL program: the shared layouts, the library, then the stages.
+ * Expanded into one source at build time (host/cl/kernel_source.h). */
+/* Host and device then do the same IEEE arithmetic (no mul+add fused behind our back), so
+ * the device agrees with the host reference bit for bit where the device is IEEE-exact. */
+#pragma OPENCL FP_CONTRACT OFF
+
+#include "shared/zrak_shared.h"
+
+#include "lib/math.cl"
+#include "lib/intersect_triangle.cl"
+#include "lib/kdtree_traverse.cl"
+
+#include "stages/intersect_closest.cl"
+#include "stages/intersect_any.cl"
+
+#include "tests/probe_layout.cl"

@@ -1,0 +1,31 @@
+# Two Catch2 binaries: host tests link no OpenCL; [cl] tests run on an OpenCL device
+# (PoCL in CI). No OpenCL platform is a failure of the [cl] tests, never a skip.
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+set(ZRAK_TEST_DEFS
+  ZRAK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  ZRAK_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+
+file(GLOB_RECURSE ZRAK_HOST_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/host/*_test.cpp)
+add_executable(zrak_host_tests support/catch_main.cpp support/test_meshes.cpp ${ZRAK_HOST_TEST_SOURCES})
+target_link_libraries(zrak_host_tests PRIVATE zrak_core Catch2::Catch2)
+target_include_directories(zrak_host_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(zrak_host_tests PRIVATE ${ZRAK_TEST_DEFS})
+catch_discover_tests(zrak_host_tests TEST_PREFIX "host: ")
+
+file(GLOB_RECURSE ZRAK_CL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cl/*_test.cpp)
+add_executable(zrak_cl_tests support/catch_main.cpp support/test_meshes.cpp support/cl_fixture.cpp
+  ${ZRAK_CL_TEST_SOURCES})
+target_link_libraries(zrak_cl_tests PRIVATE zrak_cl Catch2::Catch2)
+if(TARGET zrak_embree)
+  target_link_libraries(zrak_cl_tests PRIVATE zrak_embree)
+endif()
+target_include_directories(zrak_cl_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(zrak_cl_tests PRIVATE ${ZRAK_TEST_DEFS})
+# Tests share one kernel cache in the build tree (the first test compiles, the rest load).
+catch_discover_tests(zrak_cl_tests TEST_PREFIX "cl: "
+  PROPERTIES ENVIRONMENT "ZRAK_CACHE_DIR=${CMAKE_BINARY_DIR}/test-kernel-cache")
+
+# The CLI as a user runs it: bad input gives one message and a non-zero exit.
+add_subdirectory(cli)

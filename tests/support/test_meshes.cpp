@@ -1,0 +1,233 @@
+#include "tests/support/test_meshes.h"
+
+#include <cmath>
+#include <random>
+
+#include "host/accel/triangle_wald.h"
+
+namespace zrak::test {
+
+std::string data_path(const std::string& relative) { return std::string(ZRAK_TEST_DATA_DIR) + "/" + relative; }
+std::string bunny_path() { return std::string(ZRAK_SOURCE_DIR) + "/scenes/bunny/bun_zipper.ply"; }
+
+namespace {
+
+Vec3 random_unit_vector(std::mt19937& rng) {
+  std::normal_distribution<float> g(0.0f, 1.0f);
+  for (;;) {
+    const Vec3 v(g(rng), g(rng), g(rng));
+    const float l = glm::length(v);
+    if (l > 1e-6f) return v / l;
+  }
+}
+
+void add_triangle(Mesh& m, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const uint32_t base = static_cast<uint32_t>(m.positions.size());
+  m.positions.insert(m.positions.end(), {a, b, c});
+  m.triangles.push_back({base, base + 1, base + 2});
+}
+
+}  // namespace
+
+Mesh random_soup(size_t count, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u01(0.0f, 1.0f);
+  Mesh m;
+  for (size_t i = 0; i < count; ++i) {
+    const Vec3 centre(u01(rng), u01(rng), u01(rng));
+    const float size = 0.002f * std::pow(200.0f, u01(rng));  // 0.002 … 0.4
+    add_triangle(m, centre + size * random_unit_vector(rng), centre + size * random_unit_vector(rng),
+                 centre + size * random_unit_vector(rng));
+  }
+  validate_mesh(m);
+  return m;
+}
+
+Mesh axis_planes() {
+  Mesh m;
+  for (int axis = 0; axis < 3; ++axis)
+    for (int k = 0; k <= 4; ++k) {
+      const float w = 0.25f * static_cast<float>(k);
+      const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+      // The quad spans the cube in u and v, split into a 2×2 grid of quads of 2 triangles.
+      for (int i = 0; i < 2; ++i)
+        for (int j = 0; j < 2; ++j) {
+          Vec3 p[4];
+          for (int c = 0; c < 4; ++c) {
+            p[c][axis] = w;
+            p[c][u] = 0.5f * static_cast<float>(i + (c == 1 || c == 2));
+            p[c][v] = 0.5f * static_cast<float>(j + (c >= 2));
+          }
+          add_triangle(m, p[0], p[1], p[2]);
+          add_triangle(m, p[0], p[2], p[3]);
+        }
+    }
+  validate_mesh(m);
+  return m;
+}
+
+std::vector<DevRay> random_rays(const Mesh& mesh, size_t count, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u01(0.0f, 1.0f);
+  const Bounds3 b = mesh.bounds();
+  const Vec3 lo = b.min - 0.5f * b.extent(), ext = 2.0f * b.extent();
+  std::vector<DevRay> rays;
+  rays.reserve(count);
+  for (size_t i = 0; i < count; ++i) {
+    const int kind = static_cast<int>(i % 4);
+    Vec3 o, d;
+    float tmin = 0.0f, tmax = kInfinity;
+    if (kind == 0) {  // anywhere around the mesh, any direction
+      o = lo + Vec3(u01(rng), u01(rng), u01(rng)) * ext;
+      d = random_unit_vector(rng);
+    } else if (kind == 1) {  // aimed at a point on a random triangle: mostly hits
+      o = lo + Vec3(u01(rng), u01(rng), u01(rng)) * ext;
+      const size_t t = std::min(mesh.triangle_count() - 1, static_cast<size_t>(u01(rng) * mesh.triangle_count()));
+      float s = u01(rng), r = u01(rng);
+      if (s + r > 1.0f) {
+        s = 1.0f - s;
+        r = 1.0f - r;
+      }
+      const Vec3 target = mesh.vertex(t, 0) + s * (mesh.vertex(t, 1) - mesh.vertex(t, 0)) +
+                          r * (mesh.vertex(t, 2) - mesh.vertex(t, 0));
+      d = target - o;  // not normalised: t = 1 at the target
+    } else if (kind == 2) {  // starting inside the bounds (inside leaves)
+      o = b.min + Vec3(u01(rng), u01(rng), u01(rng)) * b.extent();
+      d = random_unit_vector(rng) * (0.1f + 2.0f * u01(rng));
+    } else {  // a window [tmin, tmax] on the ray
+      o = lo + Vec3(u01(rng), u01(rng), u01(rng)) * ext;
+      d = random_unit_vector(rng);
+      const float l = glm::length(ext);
+      tmin = u01(rng) * l;
+      tmax = tmin + u01(rng) * l;
+    }
+    rays.push_back(make_ray(o, d, tmin, tmax));
+  }
+  return rays;
+}
+
+std::vector<DevRay> axis_rays(size_t count, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> grid(-1, 9);  // multiples of 1/8: on and between the planes
+  std::uniform_int_distribution<int> pick(0, 5);
+  std::vector<DevRay> rays;
+  rays.reserve(count);
+  for (size_t i = 0; i < count; ++i) {
+    const int dir_code = pick(rng);
+    const int axis = dir_code / 2;
+    Vec3 d(0.0f);
+    d[axis] = dir_code % 2 ? 1.0f : -1.0f;
+    Vec3 o;
+    for (int a = 0; a < 3; ++a) o[a] = 0.125f * static_cast<float>(grid(rng));
+    o[axis] = d[axis] > 0 ? -0.5f : 1.5f;
+    if (i % 3 == 0) o[axis] = 0.125f * static_cast<float>(grid(rng));  // some start inside
+    rays.push_back(make_ray(o, d, 0.0f, kInfinity));
+  }
+  return rays;
+}
+
+}  // namespace zrak::test
+
+#include <algorithm>
+#include <atomic>
+#include <thread>
+
+#include "host/accel/kdtree.h"
+
+namespace zrak::test {
+
+std::vector<DevHit> brute_force(const Mesh& mesh, const std::vector<DevTriAccel>& tris,
+                                const std::vector<DevRay>& rays) {
+  constexpr size_t kGroup = 64;
+  std::vector<Bounds3> groups((tris.size() + kGroup - 1) / kGroup);
+  for (size_t i = 0; i < tris.size(); ++i)
+    for (int k = 0; k < 3; ++k) groups[i / kGroup].extend(mesh.vertex(i, k));
+  // Padding: far more than the rounding of the slab test below, so it never culls a hit.
+  const Bounds3 all = mesh.bounds();
+  const float pad = all.empty() ? 0.0f : 1e-4f * glm::length(all.extent());
+  for (Bounds3& g : groups) g.min -= Vec3(pad), g.max += Vec3(pad);
+
+  auto trace = [&](const DevRay& ray) {
+    DevHit hit{ray.dir_tmax.w, ZK_MISS, 0.0f, 0.0f};
+    const Vec3 org = ray_org(ray), dir = ray_dir(ray);
+    for (size_t g = 0; g < groups.size(); ++g) {
+      // Slab test in double, with NaN (origin on a face of an axis-parallel ray) not culling.
+      double t0 = ray.org_tmin.w, t1 = ray.dir_tmax.w;
+      for (int a = 0; a < 3 && t0 <= t1; ++a) {
+        if (dir[a] == 0.0f) {
+          if (org[a] < groups[g].min[a] || org[a] > groups[g].max[a]) t0 = kInfinity;
+          continue;
+        }
+        double ta = (static_cast<double>(groups[g].min[a]) - org[a]) / dir[a];
+        double tb = (static_cast<double>(groups[g].max[a]) - org[a]) / dir[a];
+        if (ta > tb) std::swap(ta, tb);
+        t0 = std::max(t0, ta);
+        t1 = std::min(t1, tb);
+      }
+      if (t0 > t1) continue;
+      const size_t end = std::min(tris.size(), (g + 1) * kGroup);
+      for (size_t i = g * kGroup; i < end; ++i) {
+        float t, u, v;
+        if (intersect_tri_accel(tris[i], org, dir, ray.org_tmin.w, hit.t, t, u, v) &&
+            (t < hit.t || hit.id == ZK_MISS))
+          hit = {t, static_cast<zk_u32>(i), u, v};
+      }
+    }
+    return hit;
+  };
+
+  std::vector<DevHit> out(rays.size());
+  std::atomic<size_t> next{0};
+  auto work = [&] {
+    for (size_t begin; (begin = next.fetch_add(256)) < rays.size();)
+      for (size_t i = begin; i < std::min(rays.size(), begin + 256); ++i) out[i] = trace(rays[i]);
+  };
+  std::vector<std::thread> threads;
+  for (unsigned t = 0; t < std::max(1u, std::thread::hardware_concurrency()); ++t) threads.emplace_back(work);
+  for (std::thread& t : threads) t.join();
+  return out;
+}
+
+namespace {
+// Distance (in barycentric units) of a hit from the nearest edge of its triangle.
+float edge_margin(const DevHit& h) { return std::min({h.u, h.v, 1.0f - h.u - h.v}); }
+}  // namespace
+
+Agreement compare_hits(const std::vector<DevTriAccel>& tris, const std::vector<DevRay>& rays,
+                       const std::vector<DevHit>& reference, const std::vector<DevHit>& tested, double tolerance) {
+  Agreement a;
+  a.rays = rays.size();
+  for (size_t i = 0; i < rays.size(); ++i) {
+    const DevHit& r = reference[i];
+    const DevHit& h = tested[i];
+    a.hits += r.id != ZK_MISS;
+    if (r.id == ZK_MISS && h.id == ZK_MISS) {
+      ++a.same;
+      continue;
+    }
+    if (r.id != ZK_MISS && h.id != ZK_MISS) {
+      const double rel = std::fabs(static_cast<double>(h.t) - r.t) / std::max(1e-30, std::fabs(static_cast<double>(r.t)));
+      if (rel <= tolerance) {
+        a.max_rel_t = std::max(a.max_rel_t, rel);
+        if (r.id == h.id) {
+          ++a.same;
+          continue;
+        }
+        // A tie: the tested triangle really is hit at that distance too.
+        float t, u, v;
+        if (intersect_tri_accel(tris[h.id], ray_org(rays[i]), ray_dir(rays[i]), rays[i].org_tmin.w,
+                                rays[i].dir_tmax.w, t, u, v) &&
+            std::fabs(static_cast<double>(t) - r.t) <= tolerance * std::fabs(static_cast<double>(r.t))) {
+          ++a.ties;
+          continue;
+        }
+      }
+    }
+    // Hit/miss (or which surface) differ: acceptable only where a hit grazes an edge.
+    const bool graze = (r.id != ZK_MISS && edge_margin(r) < 1e-5f) || (h.id != ZK_MISS && edge_margin(h) < 1e-5f);
+    ++(graze ? a.edge_cases : a.wrong);
+  }
+  return a;
+}
+
+}  // namespace zrak::test

@@ -1,0 +1,5 @@
+add_executable(zrak main.cpp trace.cpp render.cpp bench.cpp)
+target_link_libraries(zrak PRIVATE zrak_cl CLI11::CLI11)
+if(TARGET zrak_embree)
+  target_link_libraries(zrak PRIVATE zrak_embree)
+endif()

@@ -1,0 +1,82 @@
+// zrak — command-line entry: devices, render, trace, bench.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <exception>
+#include <iostream>
+
+#include "host/cl/context.h"
+#include "host/core/check.h"
+#include "tools/zrak/bench.h"
+#include "tools/zrak/commands.h"
+
+namespace {
+
+// "1024x768" or "1024" (square).
+bool parse_size(const std::string& s, int& w, int& h) {
+  int a = 0, b = 0;
+  char x = 0;
+  const int n = std::sscanf(s.c_str(), "%d%c%d", &a, &x, &b);
+  if (n == 1 && a > 0) {
+    w = h = a;
+    return true;
+  }
+  if (n == 3 && (x == 'x' || x == 'X') && a > 0 && b > 0) {
+    w = a;
+    h = b;
+    return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"zrak — an interactive ray tracer on OpenCL"};
+  app.require_subcommand(1);
+
+  app.add_subcommand("devices", "List every OpenCL platform and device");
+
+  zrak::cli::RenderOptions render;
+  std::string render_size = "1024x1024";
+  CLI::App* render_cmd = app.add_subcommand("render", "Ray-cast a model (N·V shading) into an image");
+  render_cmd->add_option("input", render.input, "Model file (OBJ, PLY, 3DS, glTF, … or .tri)")->required();
+  render_cmd->add_option("-o,--out", render.out, "Output image (.png, .exr, …)")->required();
+  render_cmd->add_option("--size", render_size, "Image size WxH (or N for NxN)");
+  render_cmd->add_option("--device", render.device, "Device index or name substring (default: ZRAK_DEVICE, then the first GPU)");
+
+  zrak::cli::TraceOptions trace;
+  CLI::App* trace_cmd = app.add_subcommand("trace", "Trace rays from a file against a mesh (the ray-query interface)");
+  trace_cmd->add_option("--mesh", trace.mesh, "Mesh file")->required();
+  trace_cmd->add_option("--rays", trace.rays, "RAYS.bin: 8 float32 per ray: ox oy oz tmin dx dy dz tmax")->required();
+  trace_cmd->add_option("--out", trace.out, "HITS.bin: t, id, u, v per ray (or uint32 0/1 with --any)")->required();
+  trace_cmd->add_flag("--any", trace.any, "Occlusion only: one uint32 per ray, 1 = hit in [tmin, tmax]");
+  trace_cmd->add_option("--device", trace.device, "Device index or name substring");
+
+  zrak::BenchOptions bench;
+  CLI::App* bench_cmd = app.add_subcommand("bench", "Build time and Mrays/s, beside Embree");
+  bench_cmd->add_option("--mesh", bench.mesh, "Mesh file")->required();
+  bench_cmd->add_option("--size", bench.size, "Image side in pixels (primary rays = size²)");
+  bench_cmd->add_flag("--embree", bench.embree, "Also measure Embree 3 on the same rays");
+  bench_cmd->add_option("--runs", bench.runs, "Timed runs per figure (median reported)");
+  bench_cmd->add_option("--device", bench.device, "Device index or name substring");
+
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    if (app.got_subcommand("devices")) return zrak::cli::run_devices();
+    if (render_cmd->parsed()) {
+      if (!parse_size(render_size, render.width, render.height)) {
+        std::cerr << "zrak render: --size '" << render_size << "' is not WxH (e.g. 1024x768)\n";
+        return 2;
+      }
+      return zrak::cli::run_render(render);
+    }
+    if (trace_cmd->parsed()) return zrak::cli::run_trace(trace);
+    if (bench_cmd->parsed()) return zrak::run_bench(bench);
+  } catch (const std::exception& e) {
+    std::cerr << "zrak: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
