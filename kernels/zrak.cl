@@ -4,11 +4,17 @@
  * the device agrees with the host reference bit for bit where the device is IEEE-exact. */
 #pragma OPENCL FP_CONTRACT OFF
 
+/* Rays per work item in the traversal stages: set by the host per device (host/cl/context.cpp). */
+#ifndef ZK_PACKET_WIDTH
+#define ZK_PACKET_WIDTH 1
+#endif
+
 #include "shared/zrak_shared.h"
 
 #include "lib/math.cl"
 #include "lib/intersect_triangle.cl"
 #include "lib/kdtree_traverse.cl"
+#include "lib/kdtree_traverse_packet.cl"
 
 #include "stages/intersect_closest.cl"
 #include "stages/intersect_any.cl"

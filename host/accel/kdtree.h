@@ -30,10 +30,12 @@ namespace zrak {
 
 struct KdBuildOptions {
   float traversal_cost = 1.0f;
-  float intersect_cost = 1.2f;
-  float empty_bonus = 0.5f;
+  // Measured with `zrak bench` on the bunny, packet traversal on PoCL: fat leaves (≈7
+  // triangles) beat deep trees, since a leaf's triangles are tested for 16 rays at once.
+  float intersect_cost = 1.5f;
+  float empty_bonus = 0.35f;
   int max_depth = 0;
-  int exact_below = 256;
+  int exact_below = 32;
   int bins = 32;
   bool parallel = true;
 };

@@ -158,9 +158,21 @@ ClContext::~ClContext() = default;
 
 void ClContext::finish() const { ZK_CL_CHECK(clFinish(queue_.get())); }
 
-Program& ClContext::program() {
-  if (!program_) program_ = std::make_unique<Program>(*this, kernel_program_source(), kernel_build_options());
-  return *program_;
+int ClContext::default_packet_width() const {
+  if (const char* env = std::getenv("ZRAK_PACKET_WIDTH"); env != nullptr && *env != '\0') {
+    const std::string v(env);
+    if (v == "1" || v == "8" || v == "16") return std::stoi(v);
+    throw Error("ZRAK_PACKET_WIDTH='" + v + "': expected 1, 8 or 16");
+  }
+  return (device_.type & CL_DEVICE_TYPE_CPU) ? 16 : 1;
+}
+
+Program& ClContext::program(int packet_width) {
+  if (packet_width == 0) packet_width = default_packet_width();
+  ZK_ASSERT(packet_width == 1 || packet_width == 8 || packet_width == 16, "packet width must be 1, 8 or 16");
+  std::unique_ptr<Program>& p = programs_[packet_width];
+  if (!p) p = std::make_unique<Program>(*this, kernel_program_source(), kernel_build_options(packet_width));
+  return *p;
 }
 
 }  // namespace zrak

@@ -5,6 +5,7 @@
 #include <CL/cl.h>
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -52,14 +53,19 @@ class ClContext {
   cl_command_queue queue() const { return queue_.get(); }
   void finish() const;
 
-  // zrak's kernel program (kernels/zrak.cl), built on first use, from the cache if it can.
-  Program& program();
+  // Rays per work item in the traversal kernels: 16 (a SIMD packet) on CPU devices, 1 on
+  // GPUs and others; ZRAK_PACKET_WIDTH=1|8|16 overrides.
+  int default_packet_width() const;
+
+  // zrak's kernel program (kernels/zrak.cl) for a packet width (0: the default), built on
+  // first use, from the cache if it can.
+  Program& program(int packet_width = 0);
 
  private:
   DeviceInfo device_;
   ClHandle<cl_context> context_;
   ClHandle<cl_command_queue> queue_;
-  std::unique_ptr<Program> program_;
+  std::map<int, std::unique_ptr<Program>> programs_;  // by packet width
 };
 
 }  // namespace zrak

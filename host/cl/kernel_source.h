@@ -18,7 +18,7 @@ const char* embedded_kernel_source();
 // is set (edit kernels without rebuilding zrak), the embedded source otherwise.
 std::string kernel_program_source();
 
-// The options every build of zrak's program uses.
-std::string kernel_build_options();
+// The options of zrak's program for a traversal packet width (1, 8 or 16).
+std::string kernel_build_options(int packet_width);
 
 }  // namespace zrak

@@ -87,9 +87,9 @@ std::string kernel_program_source() {
   return embedded_kernel_source();
 }
 
-std::string kernel_build_options() {
-  // No fast-math: traversal relies on IEEE infinities for axis-parallel rays.
-  return "-cl-std=CL1.2";
+std::string kernel_build_options(int packet_width) {
+  // No fast-math: traversal relies on IEEE infinities and NaNs for axis-parallel rays.
+  return "-cl-std=CL1.2 -DZK_PACKET_WIDTH=" + std::to_string(packet_width);
 }
 
 std::string program_cache_dir() {

@@ -39,15 +39,21 @@ PinholeCamera frame_bounds(const Bounds3& bounds, int width, int height) {
   return c;
 }
 
-std::vector<DevRay> primary_rays(const PinholeCamera& c) {
-  std::vector<DevRay> rays(static_cast<size_t>(c.width) * c.height);
-  for (int y = 0; y < c.height; ++y)
-    for (int x = 0; x < c.width; ++x) {
-      const float sx = (2.0f * (x + 0.5f) / c.width) - 1.0f;
-      const float sy = 1.0f - (2.0f * (y + 0.5f) / c.height);
-      const Vec3 d = glm::normalize(c.forward + sx * c.right + sy * c.up);
-      rays[static_cast<size_t>(y) * c.width + x] = make_ray(c.eye, d, 0.0f, kInfinity);
-    }
+std::vector<DevRay> primary_rays(const PinholeCamera& c, std::vector<uint32_t>* pixels) {
+  constexpr int kTile = 4;
+  std::vector<DevRay> rays;
+  rays.reserve(static_cast<size_t>(c.width) * c.height);
+  if (pixels) pixels->clear();
+  for (int ty = 0; ty < c.height; ty += kTile)
+    for (int tx = 0; tx < c.width; tx += kTile)
+      for (int y = ty; y < std::min(ty + kTile, c.height); ++y)
+        for (int x = tx; x < std::min(tx + kTile, c.width); ++x) {
+          const float sx = (2.0f * (x + 0.5f) / c.width) - 1.0f;
+          const float sy = 1.0f - (2.0f * (y + 0.5f) / c.height);
+          const Vec3 d = glm::normalize(c.forward + sx * c.right + sy * c.up);
+          rays.push_back(make_ray(c.eye, d, 0.0f, kInfinity));
+          if (pixels) pixels->push_back(static_cast<uint32_t>(y) * c.width + x);
+        }
   return rays;
 }
 

@@ -21,8 +21,10 @@ struct PinholeCamera {
 // view, far enough back that the bounding sphere fits.
 PinholeCamera frame_bounds(const Bounds3& bounds, int width, int height);
 
-// One ray through each pixel centre, rows top to bottom; tmin 0, tmax infinity.
-std::vector<DevRay> primary_rays(const PinholeCamera& camera);
+// One ray through each pixel centre; tmin 0, tmax infinity. Rays come in 4×4 pixel tiles
+// (tiles row by row, pixels row by row inside a tile), so that consecutive rays — a packet
+// of 16 — are neighbours on screen. `pixels` receives each ray's pixel index (y·width + x).
+std::vector<DevRay> primary_rays(const PinholeCamera& camera, std::vector<uint32_t>* pixels = nullptr);
 
 // The point light at centre + (0.3, 1.5, 0.2)·R, R = half the bounds' diagonal.
 Vec3 bench_light_position(const Bounds3& bounds);

@@ -7,10 +7,11 @@
 
 namespace zrak {
 
-RayTracer::RayTracer(ClContext& cl, const Mesh& mesh, const KdTree& tree)
+RayTracer::RayTracer(ClContext& cl, const Mesh& mesh, const KdTree& tree, int packet_width)
     : cl_(cl),
-      closest_kernel_(cl.program(), "intersect_closest"),
-      any_kernel_(cl.program(), "intersect_any"),
+      packet_width_(packet_width > 0 ? packet_width : cl.default_packet_width()),
+      closest_kernel_(cl.program(packet_width_), "intersect_closest"),
+      any_kernel_(cl.program(packet_width_), "intersect_any"),
       info_(flatten_kd_info(tree)) {
   nodes_.upload(cl_, tree.nodes);
   leaf_triangles_.upload(cl_, tree.leaf_triangles);
@@ -27,8 +28,7 @@ double RayTracer::run_closest() {
   hits_.reserve(cl_, ray_count_);
   closest_kernel_.set_args(rays_, hits_, ray_count_, nodes_, leaf_triangles_, triangles_, info_);
   const auto t0 = std::chrono::steady_clock::now();
-  closest_kernel_.run(cl_, ray_count_);
-  cl_.finish();
+  run(closest_kernel_);
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
@@ -36,9 +36,16 @@ double RayTracer::run_occluded() {
   occluded_.reserve(cl_, ray_count_);
   any_kernel_.set_args(rays_, occluded_, ray_count_, nodes_, leaf_triangles_, triangles_, info_);
   const auto t0 = std::chrono::steady_clock::now();
-  any_kernel_.run(cl_, ray_count_);
-  cl_.finish();
+  run(any_kernel_);
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void RayTracer::run(const Kernel& kernel) const {
+  // One work item per packet; small work groups keep both kinds of device busy (a CPU
+  // driver spreads groups over its cores, a GPU needs many warps).
+  const size_t items = (ray_count_ + packet_width_ - 1) / packet_width_;
+  kernel.run(cl_, items, packet_width_ > 1 ? 8 : 64);
+  cl_.finish();
 }
 
 std::vector<DevHit> RayTracer::download_hits() { return hits_.download(cl_); }

@@ -23,7 +23,9 @@ namespace zrak {
 
 class RayTracer {
  public:
-  RayTracer(ClContext& cl, const Mesh& mesh, const KdTree& tree);
+  // packet_width: rays per work item (0: the device's default, see ClContext).
+  RayTracer(ClContext& cl, const Mesh& mesh, const KdTree& tree, int packet_width = 0);
+  int packet_width() const { return packet_width_; }
 
   std::vector<DevHit> closest(const std::vector<DevRay>& rays);
   std::vector<zk_u32> occluded(const std::vector<DevRay>& rays);
@@ -36,6 +38,7 @@ class RayTracer {
 
  private:
   ClContext& cl_;
+  int packet_width_;
   Kernel closest_kernel_;
   Kernel any_kernel_;
   ClBuffer<DevKdNode> nodes_;
@@ -46,6 +49,8 @@ class RayTracer {
   ClBuffer<DevHit> hits_;
   ClBuffer<zk_u32> occluded_;
   zk_u32 ray_count_ = 0;
+
+  void run(const Kernel& kernel) const;
 };
 
 }  // namespace zrak

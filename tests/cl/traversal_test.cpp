@@ -11,26 +11,29 @@ using namespace zrak;
 
 namespace {
 
+// Every traversal the device has: one ray per work item (GPUs) and SIMD packets (CPUs).
 void check_against_brute_force(const char* name, const Mesh& mesh, const std::vector<DevRay>& rays) {
   ClContext& cl = test_cl_context();
   const KdTree tree = build_kdtree(mesh);
-  RayTracer tracer(cl, mesh, tree);
-  const std::vector<DevHit> hits = tracer.closest(rays);
-  const std::vector<zk_u32> occluded = tracer.occluded(rays);
   const std::vector<DevTriAccel> tris = flatten_triangles(mesh);
   const std::vector<DevHit> reference = test::brute_force(mesh, tris, rays);
-
-  const test::Agreement a = test::compare_hits(tris, rays, reference, hits, 1e-5);
-  size_t any_mismatch = 0;
-  for (size_t i = 0; i < rays.size(); ++i) any_mismatch += occluded[i] != (hits[i].id != ZK_MISS ? 1u : 0u);
-  CAPTURE(name, cl.device().name, a.rays, a.hits, a.same, a.ties, a.edge_cases, a.wrong, a.max_rel_t, any_mismatch);
-  CHECK(a.wrong == 0);
-  // The device may round differently from the host (a GPU's division): then a ray grazing
-  // an edge may go either way, but only such rays, and only rarely.
-  CHECK(a.edge_cases <= a.rays / 10000);
-  CHECK(a.hits > a.rays / 5);
-  // intersect_any is true exactly when the closest hit lies in [tmin, tmax].
-  CHECK(any_mismatch == 0);
+  for (const int width : {1, 8, 16}) {
+    RayTracer tracer(cl, mesh, tree, width);
+    const std::vector<DevHit> hits = tracer.closest(rays);
+    const std::vector<zk_u32> occluded = tracer.occluded(rays);
+    const test::Agreement a = test::compare_hits(tris, rays, reference, hits, 1e-5);
+    size_t any_mismatch = 0;
+    for (size_t i = 0; i < rays.size(); ++i) any_mismatch += occluded[i] != (hits[i].id != ZK_MISS ? 1u : 0u);
+    CAPTURE(name, width, cl.device().name, a.rays, a.hits, a.same, a.ties, a.edge_cases, a.wrong, a.max_rel_t,
+            any_mismatch);
+    CHECK(a.wrong == 0);
+    // The device may round differently from the host (a GPU's division): then a ray grazing
+    // an edge may go either way, but only such rays, and only rarely.
+    CHECK(a.edge_cases <= a.rays / 10000);
+    CHECK(a.hits > a.rays / 5);
+    // intersect_any is true exactly when the closest hit lies in [tmin, tmax].
+    CHECK(any_mismatch == 0);
+  }
 }
 
 }  // namespace

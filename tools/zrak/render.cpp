@@ -26,7 +26,8 @@ int run_render(const RenderOptions& o) {
   const auto t2 = Clock::now();
 
   const PinholeCamera camera = frame_bounds(mesh.bounds(), o.width, o.height);
-  const std::vector<DevRay> rays = primary_rays(camera);
+  std::vector<uint32_t> pixel_of_ray;
+  const std::vector<DevRay> rays = primary_rays(camera, &pixel_of_ray);
   tracer.upload_rays(rays);
   const double trace_s = tracer.run_closest();
   const std::vector<DevHit> hits = tracer.download_hits();
@@ -36,10 +37,11 @@ int run_render(const RenderOptions& o) {
   size_t hit_count = 0;
   for (size_t i = 0; i < rays.size(); ++i) {
     const DevHit& h = hits[i];
+    float* px = &rgb[3 * static_cast<size_t>(pixel_of_ray[i])];
     if (h.id == ZK_MISS) {
-      rgb[3 * i + 0] = 0.02f;
-      rgb[3 * i + 1] = 0.02f;
-      rgb[3 * i + 2] = 0.03f;
+      px[0] = 0.02f;
+      px[1] = 0.02f;
+      px[2] = 0.03f;
       continue;
     }
     ++hit_count;
@@ -51,7 +53,7 @@ int run_render(const RenderOptions& o) {
       if (glm::dot(s, s) > 0.0f) n = glm::normalize(s);
     }
     const float shade = std::fabs(glm::dot(n, d));
-    for (int c = 0; c < 3; ++c) rgb[3 * i + c] = shade;
+    for (int c = 0; c < 3; ++c) px[c] = shade;
   }
   write_image(o.out, o.width, o.height, rgb);
 

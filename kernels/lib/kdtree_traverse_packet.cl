@@ -1,0 +1,187 @@
+/* Packet traversal for CPU devices: one work item traces ZK_PACKET_WIDTH rays at once in
+ * SIMD vectors (Wald 2001, the kernel of "Interactive Rendering with Coherent Ray
+ * Tracing"). On a CPU OpenCL driver a work item is one SIMD thread; a packet of 16 rays in
+ * float16 fills an AVX-512 register (two AVX2 ones), and every node and triangle record is
+ * loaded once for all of them. GPUs already run rays in SIMD across work items and use the
+ * one-ray traversal of kdtree_traverse.cl (ZK_PACKET_WIDTH = 1).
+ *
+ * Per lane this computes exactly what zk_kd_traverse computes: the same node intervals, the
+ * same triangle arithmetic. A packet visits the child below a split first when any of its
+ * active rays meets it first; a lane that would have gone the other way still gets its exact interval
+ * for each child, so only the speed, never the answer, depends on the packet. (A triangle
+ * may be tested for a lane outside that lane's node interval; any hit it reports is a real
+ * hit of that ray, so the closest hit stays the closest.) */
+#if ZK_PACKET_WIDTH > 1
+
+#if ZK_PACKET_WIDTH == 16
+typedef float16 zk_pf;
+typedef int16 zk_pi;
+typedef uint16 zk_pu;
+#define zk_pload vload16
+#define zk_pstore vstore16
+#elif ZK_PACKET_WIDTH == 8
+typedef float8 zk_pf;
+typedef int8 zk_pi;
+typedef uint8 zk_pu;
+#define zk_pload vload8
+#define zk_pstore vstore8
+#else
+#error "ZK_PACKET_WIDTH must be 1, 8 or 16"
+#endif
+
+/* Rays first .. first + ZK_PACKET_WIDTH - 1 as vectors; lanes past `count` get an empty
+ * interval (tmin = +inf, tmax = -inf) and so never hit anything. */
+typedef struct ZkPacket {
+  zk_pf ox, oy, oz, dx, dy, dz, tmin, tmax;
+} ZkPacket;
+
+typedef struct ZkPacketHit {
+  zk_pf t, u, v;
+  zk_pu id;
+} ZkPacketHit;
+
+inline zk_pf zk_pick(uint axis, zk_pf x, zk_pf y, zk_pf z) { return axis == 0 ? x : (axis == 1 ? y : z); }
+
+inline ZkPacket zk_load_packet(__global const DevRay* rays, uint first, uint count) {
+  float c[8][ZK_PACKET_WIDTH];
+  for (uint l = 0; l < ZK_PACKET_WIDTH; ++l) {
+    const uint i = first + l;
+    if (i < count) {
+      const DevRay r = rays[i];
+      c[0][l] = r.org_tmin.x, c[1][l] = r.org_tmin.y, c[2][l] = r.org_tmin.z, c[3][l] = r.org_tmin.w;
+      c[4][l] = r.dir_tmax.x, c[5][l] = r.dir_tmax.y, c[6][l] = r.dir_tmax.z, c[7][l] = r.dir_tmax.w;
+    } else {
+      c[0][l] = c[1][l] = c[2][l] = 0.0f;
+      c[4][l] = c[5][l] = c[6][l] = 1.0f;
+      c[3][l] = INFINITY;
+      c[7][l] = -INFINITY;
+    }
+  }
+  ZkPacket p;
+  p.ox = zk_pload(0, c[0]), p.oy = zk_pload(0, c[1]), p.oz = zk_pload(0, c[2]), p.tmin = zk_pload(0, c[3]);
+  p.dx = zk_pload(0, c[4]), p.dy = zk_pload(0, c[5]), p.dz = zk_pload(0, c[6]), p.tmax = zk_pload(0, c[7]);
+  return p;
+}
+
+/* One slab of the box test, per lane as zk_clip_slab: a NaN leaves the interval as it was. */
+inline void zk_clip_slab_packet(zk_pf ta, zk_pf tb, zk_pf* tmin, zk_pf* tmax) {
+  const zk_pi swap = ta > tb;
+  const zk_pf lo = select(ta, tb, swap), hi = select(tb, ta, swap);
+  *tmin = select(*tmin, lo, lo > *tmin);
+  *tmax = select(*tmax, hi, hi < *tmax);
+}
+
+/* Wald's test (zk_intersect_triangle) for every lane; updates the lanes it hits closer. */
+inline zk_pi zk_intersect_triangle_packet(__global const DevTriAccel* tri, uint id, const ZkPacket* p, ZkPacketHit* hit) {
+  const float4 n = tri->n;
+  const uint k = as_uint(n.w);
+  if (k > 2u) return (zk_pi)(0);
+  const uint u = k == 2u ? 0u : k + 1u;
+  const uint v = k == 0u ? 2u : k - 1u;
+  const zk_pf ok = zk_pick(k, p->ox, p->oy, p->oz), ou = zk_pick(u, p->ox, p->oy, p->oz), ov = zk_pick(v, p->ox, p->oy, p->oz);
+  const zk_pf dk = zk_pick(k, p->dx, p->dy, p->dz), du = zk_pick(u, p->dx, p->dy, p->dz), dv = zk_pick(v, p->dx, p->dy, p->dz);
+  const zk_pf denom = dk + n.x * du + n.y * dv;
+  const zk_pf t = (n.z - ok - n.x * ou - n.y * ov) / denom;
+  zk_pi m = (t >= p->tmin) & (t <= hit->t);
+  if (!any(m)) return m;
+  const zk_pf hu = ou + t * du;
+  const zk_pf hv = ov + t * dv;
+  const float4 b = tri->b, c = tri->c;
+  const zk_pf beta = hu * b.x + hv * b.y + b.z;
+  const zk_pf gamma = hu * c.x + hv * c.y + c.z;
+  m &= (beta >= 0.0f) & (gamma >= 0.0f) & ~(beta + gamma > 1.0f);
+  m &= (t < hit->t) | (hit->id == (zk_pu)(ZK_MISS));
+  hit->t = select(hit->t, t, m);
+  hit->u = select(hit->u, beta, m);
+  hit->v = select(hit->v, gamma, m);
+  hit->id = select(hit->id, (zk_pu)(id), m);
+  return m;
+}
+
+inline ZkPacketHit zk_kd_traverse_packet(__global const DevKdNode* nodes, __global const uint* leaf_triangles,
+                                         __global const DevTriAccel* tris, DevKdInfo info, const ZkPacket* p,
+                                         int any_hit) {
+  ZkPacketHit hit;
+  hit.t = p->tmax;
+  hit.u = hit.v = (zk_pf)(0.0f);
+  hit.id = (zk_pu)(ZK_MISS);
+  const zk_pi lanes = p->tmin <= p->tmax; /* rays that exist and have an interval at all */
+  if (info.bounds_min.x > info.bounds_max.x) return hit;
+
+  const zk_pf idx = 1.0f / p->dx, idy = 1.0f / p->dy, idz = 1.0f / p->dz;
+  zk_pf tmin = p->tmin, tmax = p->tmax;
+  zk_clip_slab_packet((info.bounds_min.x - p->ox) * idx, (info.bounds_max.x - p->ox) * idx, &tmin, &tmax);
+  zk_clip_slab_packet((info.bounds_min.y - p->oy) * idy, (info.bounds_max.y - p->oy) * idy, &tmin, &tmax);
+  zk_clip_slab_packet((info.bounds_min.z - p->oz) * idz, (info.bounds_max.z - p->oz) * idz, &tmin, &tmax);
+
+  uint stack_node[ZK_KD_MAX_DEPTH + 1];
+  zk_pf stack_tmin[ZK_KD_MAX_DEPTH + 1], stack_tmax[ZK_KD_MAX_DEPTH + 1];
+  int top = 0;
+  uint index = 0;
+  zk_pi done = ~lanes; /* any hit: lanes that found an occluder (or have no ray) */
+  for (;;) {
+    /* Lanes that still need this node: a non-empty interval that starts before their
+     * closest hit (and, for any hit, no occluder yet). */
+    const zk_pi active = (tmin <= tmax) & (tmin <= hit.t) & ~done;
+    if (any(active)) {
+      const DevKdNode node = nodes[index];
+      if (!zk_node_is_leaf(node)) {
+        const uint axis = zk_node_axis(node);
+        const float split = zk_node_split(node);
+        const zk_pf o = zk_pick(axis, p->ox, p->oy, p->oz);
+        const zk_pf d = zk_pick(axis, p->dx, p->dy, p->dz);
+        const zk_pf t_plane = (split - o) * zk_pick(axis, idx, idy, idz);
+        const zk_pi below_first = (o < split) | ((o == split) & (d > 0.0f));
+        /* The one-ray cases of zk_kd_traverse, per lane. */
+        const zk_pi in_plane = isnan(t_plane);
+        const zk_pi only_first = ~in_plane & ((t_plane > tmax) | (t_plane < 0.0f));
+        const zk_pi only_second = ~in_plane & ~only_first & (t_plane < tmin);
+        const zk_pi both = ~in_plane & ~only_first & ~only_second;
+        const zk_pi first_ok = active & ~only_second, second_ok = active & ~only_first;
+        const zk_pf first_tmax = select(tmax, t_plane, both), second_tmin = select(tmin, t_plane, both);
+        /* The same per child: below / above. Lanes that skip a child get an empty interval. */
+        const zk_pi below_ok = select(second_ok, first_ok, below_first);
+        const zk_pi above_ok = select(first_ok, second_ok, below_first);
+        const zk_pf below_tmin = select((zk_pf)(INFINITY), select(second_tmin, tmin, below_first), below_ok);
+        const zk_pf below_tmax = select((zk_pf)(-INFINITY), select(tmax, first_tmax, below_first), below_ok);
+        const zk_pf above_tmin = select((zk_pf)(INFINITY), select(tmin, second_tmin, below_first), above_ok);
+        const zk_pf above_tmax = select((zk_pf)(-INFINITY), select(first_tmax, tmax, below_first), above_ok);
+        const uint below = index + 1u, above = zk_node_above_child(node);
+        /* Below first when any active lane meets it first (coherent rays all agree). */
+        const int go_below = any(active & below_first) || !any(active & ~below_first);
+        const uint near = go_below ? below : above, far = go_below ? above : below;
+        const zk_pi near_ok = go_below ? below_ok : above_ok, far_ok = go_below ? above_ok : below_ok;
+        if (any(far_ok)) {
+          stack_node[top] = far;
+          stack_tmin[top] = go_below ? above_tmin : below_tmin;
+          stack_tmax[top] = go_below ? above_tmax : below_tmax;
+          ++top;
+        }
+        if (any(near_ok)) {
+          index = near;
+          tmin = go_below ? below_tmin : above_tmin;
+          tmax = go_below ? below_tmax : above_tmax;
+          continue;
+        }
+      } else {
+        const uint count = zk_node_prim_count(node), offset = zk_node_prim_offset(node);
+        for (uint i = 0; i < count; ++i) {
+          const uint id = leaf_triangles[offset + i];
+          const zk_pi m = zk_intersect_triangle_packet(tris + id, id, p, &hit);
+          if (any_hit) {
+            done |= m;
+            if (all(done)) return hit;
+          }
+        }
+      }
+    }
+    if (top == 0) break;
+    --top;
+    index = stack_node[top];
+    tmin = stack_tmin[top];
+    tmax = stack_tmax[top];
+  }
+  return hit;
+}
+
+#endif /* ZK_PACKET_WIDTH > 1 */
