@@ -35,8 +35,8 @@ struct KdBuildOptions {
   float intersect_cost = 1.5f;
   float empty_bonus = 0.35f;
   int max_depth = 0;
-  int exact_below = 32;
-  int bins = 32;
+  int exact_below = 8;
+  int bins = 16;
   bool parallel = true;
 };
 

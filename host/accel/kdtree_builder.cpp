@@ -183,8 +183,7 @@ class Builder {
     };
     const float inv_area = 1.0f / box.surface_area();
     Split best;
-    std::vector<Event> events;
-    events.reserve(2 * refs.size());
+    thread_local std::vector<Event> events;  // reused: small nodes are many
     for (int axis = 0; axis < 3; ++axis) {
       if (!(box.max[axis] > box.min[axis])) continue;
       events.clear();
