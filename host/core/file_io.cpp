@@ -46,6 +46,7 @@ void write_file_atomic(const std::string& path, const void* data, size_t size) {
     std::ofstream out(tmp, std::ios::binary);
     if (!out) throw Error(path + ": cannot write (" + std::strerror(errno) + ")");
     out.write(static_cast<const char*>(data), static_cast<std::streamsize>(size));
+    out.close();  // the last flush can fail too (disk full)
     if (!out) {
       std::remove(tmp.c_str());
       throw Error(path + ": cannot write (disk full?)");

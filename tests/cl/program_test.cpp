@@ -10,24 +10,13 @@
 #include "host/cl/program.h"
 #include "kernels/shared/zrak_shared.h"
 #include "tests/support/cl_fixture.h"
+#include "tests/support/temp_dir.h"
 
 using namespace zrak;
+using zrak::test::TempDir;
 namespace fs = std::filesystem;
 
 namespace {
-
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    std::random_device rd;
-    path = fs::temp_directory_path() / ("zrak-test-" + std::to_string(rd()));
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-};
 
 // Sets an environment variable for the scope of one test.
 struct ScopedEnv {
@@ -49,10 +38,10 @@ TEST_CASE("kernel source: includes expanded once each, #line markers name real f
   CHECK(src == std::string(embedded_kernel_source()));
 
   TempDir dir;
-  std::ofstream(dir.path / "root.cl") << "#include \"a.h\"\n#include \"a.h\"\nint x;\n#include \"missing.h\"\n";
-  std::ofstream(dir.path / "a.h") << "int a;\n";
+  std::ofstream(dir.path() / "root.cl") << "#include \"a.h\"\n#include \"a.h\"\nint x;\n#include \"missing.h\"\n";
+  std::ofstream(dir.path() / "a.h") << "int a;\n";
   try {
-    expand_kernel_source(dir.path.string(), "root.cl");
+    expand_kernel_source(dir.path().string(), "root.cl");
     FAIL("a missing include must be an error");
   } catch (const InputError& e) {
     CHECK(std::string(e.what()).find("kernels/root.cl:4") != std::string::npos);
@@ -78,12 +67,12 @@ TEST_CASE("a kernel that fails to build reports the device's build log with the 
 TEST_CASE("program cache: cold build stores, warm build loads, corrupt entries are rebuilt", "[cl]") {
   ClContext& cl = test_cl_context();
   TempDir dir;
-  ScopedEnv cache("ZRAK_CACHE_DIR", dir.path.string());
+  ScopedEnv cache("ZRAK_CACHE_DIR", dir.path().string());
 
   const Program cold(cl, kTinySource, "-cl-std=CL1.2");
   CHECK_FALSE(cold.from_cache());
   REQUIRE(fs::exists(cold.cache_path()));
-  CHECK(fs::path(cold.cache_path()).parent_path() == dir.path);
+  CHECK(fs::path(cold.cache_path()).parent_path() == dir.path());
   const Program warm(cl, kTinySource, "-cl-std=CL1.2");
   CHECK(warm.from_cache());
   CHECK(warm.cache_path() == cold.cache_path());
@@ -115,7 +104,7 @@ TEST_CASE("program cache: cold build stores, warm build loads, corrupt entries a
   }
 
   // No temporary files left behind.
-  for (const auto& entry : fs::directory_iterator(dir.path))
+  for (const auto& entry : fs::directory_iterator(dir.path()))
     CHECK(entry.path().extension() == ".clbin");
 
   ScopedEnv off("ZRAK_NO_CACHE", "1");

@@ -22,3 +22,8 @@ zrak_cli_failure("trace: no such device" "no device name contains it; found:"
   ${ZRAK_BIN} trace --mesh ${BAD}/one_triangle.obj --rays ${BAD}/no_rays.bin --out ${BAD}/hits.bin --device no-such-device-xyz)
 zrak_cli_failure("trace: device index out of range" "no device with that index; found:"
   ${ZRAK_BIN} trace --mesh ${BAD}/one_triangle.obj --rays ${BAD}/no_rays.bin --out ${BAD}/hits.bin --device 99)
+
+add_test(NAME "cli: trace round trip" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/trace_roundtrip.sh
+  ${ZRAK_BIN} ${CMAKE_CURRENT_BINARY_DIR}/roundtrip)
+set_tests_properties("cli: trace round trip" PROPERTIES
+  ENVIRONMENT "ZRAK_CACHE_DIR=${CMAKE_BINARY_DIR}/test-kernel-cache")

@@ -11,46 +11,21 @@
 #include <string>
 #include <vector>
 
-#include <OpenImageIO/imageio.h>
-
 #include "host/core/check.h"
-#include "host/core/image_io.h"
 #include "host/scene/mesh.h"
+#include "tests/support/input_error.h"
+#include "tests/support/temp_dir.h"
 
 namespace fs = std::filesystem;
 using zrak::Mesh;
 using zrak::Vec3;
+using zrak::test::input_error;
+using zrak::test::TempDir;
 
 namespace {
 
 const std::string kData = ZRAK_TEST_DATA_DIR;
 const std::string kEdge = kData + "/obj-edgecases/";
-
-// A fresh directory per test, removed with everything in it at the end.
-class TempDir {
- public:
-  TempDir() {
-    std::random_device rd;
-    const auto tick = std::chrono::steady_clock::now().time_since_epoch().count();
-    path_ = fs::temp_directory_path() /
-            ("zrak-mesh-test-" + std::to_string(rd()) + "-" + std::to_string(tick));
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-  size_t entries() const {
-    return static_cast<size_t>(std::distance(fs::directory_iterator(path_), fs::directory_iterator()));
-  }
-
- private:
-  fs::path path_;
-};
 
 void write_text(const std::string& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
@@ -66,22 +41,6 @@ void write_floats(const std::string& path, const std::vector<float>& values) {
             static_cast<std::streamsize>(values.size() * sizeof(float)));
 }
 
-// The message of the zrak::InputError that `f` throws; anything else fails the test, because a
-// loader must turn every bad input into an InputError.
-template <typename F>
-std::string input_error(F&& f) {
-  try {
-    f();
-  } catch (const zrak::InputError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    FAIL("threw a non-InputError: " << e.what());
-  } catch (...) {
-    FAIL("threw something that is not a std::exception");
-  }
-  FAIL("did not throw");
-  return {};
-}
 
 void check_normals_usable(const Mesh& m) {
   REQUIRE(m.normals.size() == m.positions.size());
@@ -98,10 +57,6 @@ void check_bounds(const zrak::Bounds3& b, const Vec3& min, const Vec3& max) {
   }
 }
 
-// The sRGB curve written out again, independently of image_io.cpp.
-float srgb_encode(float c) {
-  return c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
-}
 
 }  // namespace
 
@@ -402,113 +357,3 @@ TEST_CASE("NaN normals in an OBJ are recomputed, not passed on", "[scene]") {
 }
 
 // --- image_io --------------------------------------------------------------------------------
-
-namespace {
-
-// A 4×3 ramp over [0, 1] with a distinct value in every channel.
-std::vector<float> ramp_image() {
-  std::vector<float> rgb(4 * 3 * 3);
-  for (size_t i = 0; i < rgb.size(); ++i) rgb[i] = float(i) / float(rgb.size() - 1);
-  return rgb;
-}
-
-}  // namespace
-
-TEST_CASE("PNG stores sRGB-encoded 8-bit values and reads back linear", "[scene][image]") {
-  TempDir dir;
-  const std::string path = dir.file("ramp.png");
-  const std::vector<float> rgb = ramp_image();
-  zrak::write_image(path, 4, 3, rgb);
-  CHECK(dir.entries() == 1);
-
-  int w = 0, h = 0;
-  const std::vector<float> back = zrak::read_image(path, w, h);
-  CHECK(w == 4);
-  CHECK(h == 3);
-  REQUIRE(back.size() == rgb.size());
-  // One 8-bit step is 1/255 in the encoded values; in linear terms a step is wider near white.
-  for (size_t i = 0; i < rgb.size(); ++i) {
-    INFO("channel value " << i);
-    CHECK(std::abs(srgb_encode(back[i]) - srgb_encode(rgb[i])) <= 1.0f / 255.0f);
-  }
-}
-
-TEST_CASE("8-bit output uses the exact piecewise sRGB curve, clamped and rounded", "[scene][image]") {
-  TempDir dir;
-  const std::string path = dir.file("codes.png");
-  const float nan = std::numeric_limits<float>::quiet_NaN();
-  // Linear value → expected code: 0.5 is 188 on the sRGB curve (a 2.2 power gives 186);
-  // 0.001 is on the linear toe (12.92 × 0.001 × 255 = 3.29).
-  const std::vector<float> rgb = {0.5f, 0.18f, 0.001f, 0.0f, 1.0f, 7.0f, -1.0f, nan, 0.0031308f};
-  const std::vector<int> codes = {188, 118, 3, 0, 255, 255, 0, 0, 10};
-  zrak::write_image(path, 3, 1, rgb);
-
-  auto in = OIIO::ImageInput::open(path);
-  REQUIRE(in);
-  std::vector<uint8_t> raw(9);
-  REQUIRE(in->read_image(0, 0, 0, 3, OIIO::TypeDesc::UINT8, raw.data()));
-  for (size_t i = 0; i < codes.size(); ++i) {
-    INFO("value " << rgb[i]);
-    CHECK(int(raw[i]) == codes[i]);
-  }
-}
-
-TEST_CASE("EXR stores float exactly, also outside 0..1", "[scene][image]") {
-  TempDir dir;
-  const std::string path = dir.file("ramp.exr");
-  std::vector<float> rgb = ramp_image();
-  rgb[0] = 123.456f;
-  rgb[1] = -0.25f;
-  rgb[2] = 1e-7f;
-  zrak::write_image(path, 4, 3, rgb);
-  int w = 0, h = 0;
-  CHECK(zrak::read_image(path, w, h) == rgb);
-  CHECK(w == 4);
-  CHECK(h == 3);
-}
-
-TEST_CASE("writing over an existing image replaces it whole", "[scene][image]") {
-  TempDir dir;
-  for (const char* name : {"out.png", "out.exr"}) {
-    const std::string path = dir.file(name);
-    zrak::write_image(path, 4, 3, ramp_image());
-    zrak::write_image(path, 1, 2, {1, 0, 0, 0, 0, 1});
-    int w = 0, h = 0;
-    const std::vector<float> back = zrak::read_image(path, w, h);
-    CHECK(w == 1);
-    CHECK(h == 2);
-    CHECK(back == std::vector<float>{1, 0, 0, 0, 0, 1});  // 0 and 1 are exact in 8-bit too
-  }
-  CHECK(dir.entries() == 2);  // no temporary files left
-}
-
-TEST_CASE("image errors name the file", "[scene][image]") {
-  TempDir dir;
-  SECTION("writing into a missing directory") {
-    const std::string path = dir.file("no-such-dir/out.png");
-    try {
-      zrak::write_image(path, 1, 1, {0, 0, 0});
-      FAIL("did not throw");
-    } catch (const zrak::Error& e) {
-      CHECK_THAT(e.what(), Catch::StartsWith(path + ": "));
-      CHECK_THAT(e.what(), Catch::Contains("does not exist"));
-    }
-  }
-  SECTION("pixel count that does not match the size") {
-    const std::string path = dir.file("short.png");
-    CHECK_THROWS_AS(zrak::write_image(path, 2, 2, {0, 0, 0}), zrak::Error);
-    CHECK(dir.entries() == 0);
-  }
-  SECTION("reading a missing file") {
-    const std::string path = dir.file("missing.png");
-    int w = 0, h = 0;
-    const std::string msg = input_error([&] { zrak::read_image(path, w, h); });
-    CHECK_THAT(msg, Catch::StartsWith(path + ": "));
-  }
-  SECTION("reading a file that is not an image") {
-    const std::string path = dir.file("text.png");
-    write_text(path, "this is not a PNG\n");
-    int w = 0, h = 0;
-    CHECK_THAT(input_error([&] { zrak::read_image(path, w, h); }), Catch::StartsWith(path + ": "));
-  }
-}
