@@ -142,28 +142,33 @@ class Builder {
   }
 
   Split find_binned(const Bounds3& box, const std::vector<Ref>& refs) const {
-    const int nbins = std::max(4, opt_.bins);
+    constexpr int kMaxBins = 64;
+    const int nbins = std::clamp(opt_.bins, 4, kMaxBins);
     const float inv_area = 1.0f / box.surface_area();
+    // One pass over the references fills the bins of all three axes.
+    uint32_t starts[3][kMaxBins] = {}, ends[3][kMaxBins] = {};
+    Vec3 scale;
+    for (int a = 0; a < 3; ++a) {
+      const float extent = box.max[a] - box.min[a];
+      scale[a] = extent > 0.0f ? static_cast<float>(nbins) / extent : 0.0f;
+    }
+    const float top = static_cast<float>(nbins - 1);
+    for (const Ref& r : refs)
+      for (int a = 0; a < 3; ++a) {
+        // Clamped in float, so that rounding at the node's faces stays in range.
+        ++starts[a][static_cast<int>(std::clamp((r.box.min[a] - box.min[a]) * scale[a], 0.0f, top))];
+        ++ends[a][static_cast<int>(std::clamp((r.box.max[a] - box.min[a]) * scale[a], 0.0f, top))];
+      }
     Split best;
-    std::vector<uint32_t> starts(nbins), ends(nbins);
     for (int axis = 0; axis < 3; ++axis) {
       const float lo = box.min[axis], extent = box.max[axis] - lo;
       if (!(extent > 0.0f)) continue;
-      const float scale = static_cast<float>(nbins) / extent;
-      std::fill(starts.begin(), starts.end(), 0u);
-      std::fill(ends.begin(), ends.end(), 0u);
-      for (const Ref& r : refs) {
-        const int s = std::clamp(static_cast<int>((r.box.min[axis] - lo) * scale), 0, nbins - 1);
-        const int e = std::clamp(static_cast<int>((r.box.max[axis] - lo) * scale), 0, nbins - 1);
-        ++starts[s];
-        ++ends[e];
-      }
       // Plane i lies between bins i-1 and i: a reference whose start bin is below i has
       // a part below the plane; one whose end bin is at or above i, a part above.
       size_t nb = 0, na = refs.size();
       for (int i = 1; i < nbins; ++i) {
-        nb += starts[i - 1];
-        na -= ends[i - 1];
+        nb += starts[axis][i - 1];
+        na -= ends[axis][i - 1];
         const float pos = lo + extent * static_cast<float>(i) / static_cast<float>(nbins);
         const float cost = sah(box, axis, pos, nb, na, inv_area);
         if (cost < best.cost) best = {axis, pos, cost, Side::kBelow};
@@ -266,17 +271,25 @@ int clip_polygon(const Vec3* in, int n, Vec3* out, int axis, float pos, bool kee
 }  // namespace
 
 Bounds3 clip_triangle_bounds(const Vec3& a, const Vec3& b, const Vec3& c, const Bounds3& box) {
-  // A triangle clipped by 6 planes has at most 9 vertices.
+  Bounds3 whole;
+  whole.extend(a);
+  whole.extend(b);
+  whole.extend(c);
+  // A triangle clipped by 6 planes has at most 9 vertices. Planes the whole triangle lies
+  // inside of cut nothing (nor from any part of it): skip them.
   std::array<Vec3, 16> buf0{a, b, c}, buf1{};
   Vec3* cur = buf0.data();
   Vec3* next = buf1.data();
   int n = 3;
   for (int axis = 0; axis < 3 && n > 0; ++axis) {
-    n = clip_polygon(cur, n, next, axis, box.min[axis], false);
-    std::swap(cur, next);
-    if (n == 0) break;
-    n = clip_polygon(cur, n, next, axis, box.max[axis], true);
-    std::swap(cur, next);
+    if (whole.min[axis] < box.min[axis]) {
+      n = clip_polygon(cur, n, next, axis, box.min[axis], false);
+      std::swap(cur, next);
+    }
+    if (n > 0 && whole.max[axis] > box.max[axis]) {
+      n = clip_polygon(cur, n, next, axis, box.max[axis], true);
+      std::swap(cur, next);
+    }
   }
   Bounds3 r;
   for (int i = 0; i < n; ++i) r.extend(cur[i]);

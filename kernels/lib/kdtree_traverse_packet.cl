@@ -119,6 +119,14 @@ inline ZkPacketHit zk_kd_traverse_packet(__global const DevKdNode* nodes, __glob
   int top = 0;
   uint index = 0;
   zk_pi done = ~lanes; /* any hit: lanes that found an occluder (or have no ray) */
+  /* Bit a of same_sign: all rays' directions along axis a are non-zero and of one sign,
+   * that of bit a of positive_sign. */
+  uint same_sign = 0u, positive_sign = 0u;
+  const zk_pf dirs[3] = {p->dx, p->dy, p->dz};
+  for (uint a = 0; a < 3; ++a) {
+    if (all((dirs[a] > 0.0f) | ~lanes)) same_sign |= 1u << a, positive_sign |= 1u << a;
+    else if (all((dirs[a] < 0.0f) | ~lanes)) same_sign |= 1u << a;
+  }
   for (;;) {
     /* Lanes that still need this node: a non-empty interval that starts before their
      * closest hit (and, for any hit, no occluder yet). */
@@ -129,8 +137,32 @@ inline ZkPacketHit zk_kd_traverse_packet(__global const DevKdNode* nodes, __glob
         const uint axis = zk_node_axis(node);
         const float split = zk_node_split(node);
         const zk_pf o = zk_pick(axis, p->ox, p->oy, p->oz);
-        const zk_pf d = zk_pick(axis, p->dx, p->dy, p->dz);
         const zk_pf t_plane = (split - o) * zk_pick(axis, idx, idy, idz);
+        const uint below = index + 1u, above = zk_node_above_child(node);
+        if (same_sign & (1u << axis)) {
+          /* Every ray runs the same way along this axis (Wald's case): the near child is the
+           * one the rays come from, for all of them; per lane, near gets [tmin, t_plane] and
+           * far [t_plane, tmax], either empty when the ray stays on one side. This is the
+           * one-ray rule of zk_kd_traverse, whose NaN case needs a zero direction. */
+          const int positive = (positive_sign >> axis) & 1u;
+          const uint near = positive ? below : above, far = positive ? above : below;
+          const zk_pf near_tmax = fmin(tmax, t_plane), far_tmin = fmax(tmin, t_plane);
+          const int need_near = any(active & (tmin <= near_tmax));
+          const int need_far = any(active & (far_tmin <= tmax));
+          if (need_near && need_far) {
+            stack_node[top] = far;
+            stack_tmin[top] = far_tmin;
+            stack_tmax[top] = tmax;
+            ++top;
+            index = near;
+            tmax = near_tmax;
+          } else {
+            index = need_near ? near : far;  /* the intervals stay as they are */
+          }
+          continue;
+        }
+        /* Rays running both ways (or along the plane): each lane picks its own first child. */
+        const zk_pf d = zk_pick(axis, p->dx, p->dy, p->dz);
         const zk_pi below_first = (o < split) | ((o == split) & (d > 0.0f));
         /* The one-ray cases of zk_kd_traverse, per lane. */
         const zk_pi in_plane = isnan(t_plane);
@@ -146,7 +178,6 @@ inline ZkPacketHit zk_kd_traverse_packet(__global const DevKdNode* nodes, __glob
         const zk_pf below_tmax = select((zk_pf)(-INFINITY), select(tmax, first_tmax, below_first), below_ok);
         const zk_pf above_tmin = select((zk_pf)(INFINITY), select(tmin, second_tmin, below_first), above_ok);
         const zk_pf above_tmax = select((zk_pf)(-INFINITY), select(first_tmax, tmax, below_first), above_ok);
-        const uint below = index + 1u, above = zk_node_above_child(node);
         /* Below first when any active lane meets it first (coherent rays all agree). */
         const int go_below = any(active & below_first) || !any(active & ~below_first);
         const uint near = go_below ? below : above, far = go_below ? above : below;
