@@ -27,3 +27,18 @@ add_test(NAME "cli: trace round trip" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/t
   ${ZRAK_BIN} ${CMAKE_CURRENT_BINARY_DIR}/roundtrip)
 set_tests_properties("cli: trace round trip" PROPERTIES
   ENVIRONMENT "ZRAK_CACHE_DIR=${CMAKE_BINARY_DIR}/test-kernel-cache")
+
+# No OpenCL platform at all (the ICD loader pointed at an empty vendor list).
+add_test(NAME "cli: devices: no OpenCL platform" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.sh
+  "no OpenCL platform found: install an OpenCL driver" ${ZRAK_BIN} devices)
+set_tests_properties("cli: devices: no OpenCL platform" PROPERTIES ENVIRONMENT "OCL_ICD_VENDORS=${BAD}/no-vendors")
+
+# A kernel that does not compile, read through ZRAK_KERNEL_DIR: the device's build log names
+# the real file and line.
+file(COPY ${PROJECT_SOURCE_DIR}/kernels/ DESTINATION ${BAD}/broken-kernels FILES_MATCHING PATTERN "*.cl" PATTERN "*.h")
+file(APPEND ${BAD}/broken-kernels/stages/intersect_any.cl "__kernel void broken(__global uint* x) { x[0] = undeclared_thing; }\n")
+add_test(NAME "cli: render: a kernel that fails to build" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.sh
+  "build log:.*kernels/stages/intersect_any\\.cl:[0-9]+:[0-9]+: .*undeclared_thing"
+  ${ZRAK_BIN} render ${BAD}/one_triangle.obj -o ${BAD}/never.png --size 8)
+set_tests_properties("cli: render: a kernel that fails to build" PROPERTIES
+  ENVIRONMENT "ZRAK_KERNEL_DIR=${BAD}/broken-kernels;ZRAK_NO_CACHE=1")
