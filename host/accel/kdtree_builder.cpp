@@ -224,6 +224,8 @@ class Builder {
   }
 
   void make_leaf(Output& out, const Bounds3& box, const std::vector<Ref>& refs, int depth) const {
+    if (refs.size() >= (size_t(1) << 30))
+      throw Error("a kd-tree leaf of " + std::to_string(refs.size()) + " triangles: more than a node can count (2^30)");
     out.nodes.push_back(zk_make_leaf(static_cast<zk_u32>(out.leaf_triangles.size()), static_cast<zk_u32>(refs.size())));
     for (const Ref& r : refs) out.leaf_triangles.push_back(r.tri);
     ++out.leaves;
@@ -332,6 +334,11 @@ KdTree build_kdtree(const Mesh& mesh, const KdBuildOptions& options) {
   Output out;
   Builder(mesh, options, max_depth, parallel_depth, clip_margin).build(out, tree.bounds, std::move(refs), 0, 0);
   ZK_ASSERT(out.depth <= ZK_KD_MAX_DEPTH, "kd-tree deeper than the device traversal stack");
+  // The 8-byte node keeps child indices and leaf counts in 30 bits, leaf offsets in 32.
+  if (out.nodes.size() >= (size_t(1) << 30) || out.leaf_triangles.size() >= (size_t(1) << 32))
+    throw Error("the kd-tree over " + std::to_string(n) + " triangles would have " + std::to_string(out.nodes.size()) +
+                " nodes and " + std::to_string(out.leaf_triangles.size()) +
+                " leaf entries: more than its 8-byte nodes can index (2^30 nodes, 2^32 entries)");
 
   tree.nodes = std::move(out.nodes);
   tree.leaf_triangles = std::move(out.leaf_triangles);

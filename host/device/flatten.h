@@ -13,6 +13,10 @@ namespace zrak {
 // Wald's record of every triangle, indexed by triangle id (degenerate ones never hit).
 std::vector<DevTriAccel> flatten_triangles(const Mesh& mesh);
 
+// What the device reads: one record per leaf entry, in the tree's leaf order, each with its
+// triangle id in b.w. A leaf's triangles then lie side by side, one load each, no index list.
+std::vector<DevTriAccel> flatten_leaf_triangles(const std::vector<DevTriAccel>& by_id, const KdTree& tree);
+
 DevKdInfo flatten_kd_info(const KdTree& tree);
 
 }  // namespace zrak

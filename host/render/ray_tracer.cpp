@@ -14,8 +14,7 @@ RayTracer::RayTracer(ClContext& cl, const Mesh& mesh, const KdTree& tree, int pa
       any_kernel_(cl.program(packet_width_), "intersect_any"),
       info_(flatten_kd_info(tree)) {
   nodes_.upload(cl_, tree.nodes);
-  leaf_triangles_.upload(cl_, tree.leaf_triangles);
-  triangles_.upload(cl_, flatten_triangles(mesh));
+  leaf_triangles_.upload(cl_, flatten_leaf_triangles(flatten_triangles(mesh), tree));
 }
 
 void RayTracer::upload_rays(const std::vector<DevRay>& rays) {
@@ -26,26 +25,24 @@ void RayTracer::upload_rays(const std::vector<DevRay>& rays) {
 
 double RayTracer::run_closest() {
   hits_.reserve(cl_, ray_count_);
-  closest_kernel_.set_args(rays_, hits_, ray_count_, nodes_, leaf_triangles_, triangles_, info_);
-  const auto t0 = std::chrono::steady_clock::now();
-  run(closest_kernel_);
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  closest_kernel_.set_args(rays_, hits_, ray_count_, nodes_, leaf_triangles_, info_);
+  return run(closest_kernel_);
 }
 
 double RayTracer::run_occluded() {
   occluded_.reserve(cl_, ray_count_);
-  any_kernel_.set_args(rays_, occluded_, ray_count_, nodes_, leaf_triangles_, triangles_, info_);
-  const auto t0 = std::chrono::steady_clock::now();
-  run(any_kernel_);
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  any_kernel_.set_args(rays_, occluded_, ray_count_, nodes_, leaf_triangles_, info_);
+  return run(any_kernel_);
 }
 
-void RayTracer::run(const Kernel& kernel) const {
+double RayTracer::run(const Kernel& kernel) const {
   // One work item per packet; small work groups keep both kinds of device busy (a CPU
   // driver spreads groups over its cores, a GPU needs many warps).
   const size_t items = (ray_count_ + packet_width_ - 1) / packet_width_;
+  const auto t0 = std::chrono::steady_clock::now();
   kernel.run(cl_, items, packet_width_ > 1 ? 8 : 64);
   cl_.finish();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 std::vector<DevHit> RayTracer::download_hits() { return hits_.download(cl_); }

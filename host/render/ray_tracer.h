@@ -42,15 +42,14 @@ class RayTracer {
   Kernel closest_kernel_;
   Kernel any_kernel_;
   ClBuffer<DevKdNode> nodes_;
-  ClBuffer<zk_u32> leaf_triangles_;
-  ClBuffer<DevTriAccel> triangles_;
+  ClBuffer<DevTriAccel> leaf_triangles_;  // Wald records in leaf order (flatten_leaf_triangles)
   DevKdInfo info_;
   ClBuffer<DevRay> rays_;
   ClBuffer<DevHit> hits_;
   ClBuffer<zk_u32> occluded_;
   zk_u32 ray_count_ = 0;
 
-  void run(const Kernel& kernel) const;
+  double run(const Kernel& kernel) const;  // seconds from enqueue to finish
 };
 
 }  // namespace zrak

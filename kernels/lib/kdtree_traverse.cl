@@ -25,8 +25,8 @@ inline int zk_clip_to_box(float3 bmin, float3 bmax, float3 org, float3 inv_dir, 
   return *tmin <= *tmax;
 }
 
-inline DevHit zk_kd_traverse(__global const DevKdNode* nodes, __global const uint* leaf_triangles,
-                             __global const DevTriAccel* tris, DevKdInfo info, DevRay ray, int any_hit) {
+inline DevHit zk_kd_traverse(__global const DevKdNode* nodes, __global const DevTriAccel* leaf_tris,
+                             DevKdInfo info, DevRay ray, int any_hit) {
   DevHit hit;
   hit.t = ray.dir_tmax.w;
   hit.id = ZK_MISS;
@@ -82,12 +82,12 @@ inline DevHit zk_kd_traverse(__global const DevKdNode* nodes, __global const uin
     /* Leaf: test its triangles against the whole ray interval, keep the closest. */
     const uint count = zk_node_prim_count(node), offset = zk_node_prim_offset(node);
     for (uint i = 0; i < count; ++i) {
-      const uint id = leaf_triangles[offset + i];
+      __global const DevTriAccel* tri = leaf_tris + offset + i;
       float t, u, v;
-      if (zk_intersect_triangle(tris + id, org, dir, ray_tmin, hit.t, &t, &u, &v) &&
+      if (zk_intersect_triangle(tri, org, dir, ray_tmin, hit.t, &t, &u, &v) &&
           (t < hit.t || hit.id == ZK_MISS)) {
         hit.t = t;
-        hit.id = id;
+        hit.id = as_uint(tri->b.w);
         hit.u = u;
         hit.v = v;
         if (any_hit) return hit;

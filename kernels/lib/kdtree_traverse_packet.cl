@@ -72,7 +72,7 @@ inline void zk_clip_slab_packet(zk_pf ta, zk_pf tb, zk_pf* tmin, zk_pf* tmax) {
 }
 
 /* Wald's test (zk_intersect_triangle) for every lane; updates the lanes it hits closer. */
-inline zk_pi zk_intersect_triangle_packet(__global const DevTriAccel* tri, uint id, const ZkPacket* p, ZkPacketHit* hit) {
+inline zk_pi zk_intersect_triangle_packet(__global const DevTriAccel* tri, const ZkPacket* p, ZkPacketHit* hit) {
   const float4 n = tri->n;
   const uint k = as_uint(n.w);
   if (k > 2u) return (zk_pi)(0);
@@ -94,13 +94,12 @@ inline zk_pi zk_intersect_triangle_packet(__global const DevTriAccel* tri, uint 
   hit->t = select(hit->t, t, m);
   hit->u = select(hit->u, beta, m);
   hit->v = select(hit->v, gamma, m);
-  hit->id = select(hit->id, (zk_pu)(id), m);
+  hit->id = select(hit->id, (zk_pu)(as_uint(b.w)), m);
   return m;
 }
 
-inline ZkPacketHit zk_kd_traverse_packet(__global const DevKdNode* nodes, __global const uint* leaf_triangles,
-                                         __global const DevTriAccel* tris, DevKdInfo info, const ZkPacket* p,
-                                         int any_hit) {
+inline ZkPacketHit zk_kd_traverse_packet(__global const DevKdNode* nodes, __global const DevTriAccel* leaf_tris,
+                                         DevKdInfo info, const ZkPacket* p, int any_hit) {
   ZkPacketHit hit;
   hit.t = p->tmax;
   hit.u = hit.v = (zk_pf)(0.0f);
@@ -197,8 +196,7 @@ inline ZkPacketHit zk_kd_traverse_packet(__global const DevKdNode* nodes, __glob
       } else {
         const uint count = zk_node_prim_count(node), offset = zk_node_prim_offset(node);
         for (uint i = 0; i < count; ++i) {
-          const uint id = leaf_triangles[offset + i];
-          const zk_pi m = zk_intersect_triangle_packet(tris + id, id, p, &hit);
+          const zk_pi m = zk_intersect_triangle_packet(leaf_tris + offset + i, p, &hit);
           if (any_hit) {
             done |= m;
             if (all(done)) return hit;

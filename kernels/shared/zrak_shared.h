@@ -91,11 +91,12 @@ static ZK_INLINE DevKdNode zk_make_leaf(zk_u32 prim_offset, zk_u32 prim_count) {
  *   t     = (n_d - o[k] - n_u*o[u] - n_v*o[v]) / (d[k] + n_u*d[u] + n_v*d[v])
  *   beta  = hu*b_u + hv*b_v + b_d     (weight of vertex 1, Embree's u)
  *   gamma = hu*c_u + hv*c_v + c_d     (weight of vertex 2, Embree's v)
- * A degenerate triangle has k = 3 and never reports a hit.
+ * A degenerate triangle has k = 3 and never reports a hit. The device reads these records
+ * in leaf order (one per leaf entry, host/device/flatten.h) with the triangle id in b.w.
  * ------------------------------------------------------------------------------------- */
 typedef struct DevTriAccel {
   zk_f4 n; /* offset  0: n_u, n_v, n_d, k (as uint bits) */
-  zk_f4 b; /* offset 16: b_u, b_v, b_d, pad */
+  zk_f4 b; /* offset 16: b_u, b_v, b_d, triangle id (as uint bits) */
   zk_f4 c; /* offset 32: c_u, c_v, c_d, pad */
 } DevTriAccel; /* total: 48 bytes */
 
