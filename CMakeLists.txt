@@ -29,11 +29,16 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
-find_package(embree 3 QUIET)
-if(embree_FOUND)
-  message(STATUS "zrak: Embree ${embree_VERSION} found: reference traversal and benchmarks enabled")
-else()
-  message(STATUS "zrak: Embree not found: tests and bench run without the Embree reference")
+# Embree 3 is the reference the tests check traversal against (and `zrak bench` compares
+# with). tools/install-deps.sh installs it; building without it is a choice, never silent.
+option(ZRAK_WITHOUT_EMBREE "Build without the Embree reference (drops the Embree tests and bench columns)" OFF)
+if(NOT ZRAK_WITHOUT_EMBREE)
+  find_package(embree 3 QUIET)
+  if(NOT embree_FOUND)
+    message(FATAL_ERROR "zrak: Embree 3 not found (apt-get install libembree-dev, or run tools/install-deps.sh); "
+                        "configure with -DZRAK_WITHOUT_EMBREE=ON to build without the reference")
+  endif()
+  message(STATUS "zrak: Embree ${embree_VERSION}: reference traversal and benchmarks enabled")
 endif()
 
 enable_testing()

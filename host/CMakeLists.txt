@@ -4,6 +4,7 @@ add_library(zrak_core STATIC
   core/file_io.cpp
   core/image_io.cpp
   scene/mesh.cpp
+  scene/ply_check.cpp
   accel/triangle_wald.cpp
   accel/kdtree_builder.cpp
   accel/kdtree_traverse.cpp

@@ -1,7 +1,8 @@
 /* zrak's OpenCL program: the shared layouts, the library, then the stages.
  * Expanded into one source at build time (host/cl/kernel_source.h). */
-/* Host and device then do the same IEEE arithmetic (no mul+add fused behind our back), so
- * the device agrees with the host reference bit for bit where the device is IEEE-exact. */
+/* Host and device then do the same IEEE arithmetic (no mul+add fused behind our back; the
+ * host asks for correctly rounded division where the device offers it), so the device agrees
+ * with the host reference bit for bit where its arithmetic is IEEE-exact (PoCL is). */
 #pragma OPENCL FP_CONTRACT OFF
 
 /* Rays per work item in the traversal stages: set by the host per device (host/cl/context.cpp). */

@@ -100,6 +100,8 @@ std::vector<DeviceInfo> list_devices() {
       d.global_mem_bytes = device_value<cl_ulong>(id, CL_DEVICE_GLOBAL_MEM_SIZE);
       d.max_alloc_bytes = device_value<cl_ulong>(id, CL_DEVICE_MAX_MEM_ALLOC_SIZE);
       d.max_work_group_size = device_value<size_t>(id, CL_DEVICE_MAX_WORK_GROUP_SIZE);
+      d.correctly_rounded_divide =
+          (device_value<cl_device_fp_config>(id, CL_DEVICE_SINGLE_FP_CONFIG) & CL_FP_CORRECTLY_ROUNDED_DIVIDE_SQRT) != 0;
       out.push_back(d);
     }
   }
@@ -171,7 +173,7 @@ Program& ClContext::program(int packet_width) {
   if (packet_width == 0) packet_width = default_packet_width();
   ZK_ASSERT(packet_width == 1 || packet_width == 8 || packet_width == 16, "packet width must be 1, 8 or 16");
   std::unique_ptr<Program>& p = programs_[packet_width];
-  if (!p) p = std::make_unique<Program>(*this, kernel_program_source(), kernel_build_options(packet_width));
+  if (!p) p = std::make_unique<Program>(*this, kernel_program_source(), kernel_build_options(device_, packet_width));
   return *p;
 }
 

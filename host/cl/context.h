@@ -25,6 +25,7 @@ struct DeviceInfo {
   uint64_t global_mem_bytes = 0;
   uint64_t max_alloc_bytes = 0;
   size_t max_work_group_size = 0;
+  bool correctly_rounded_divide = false;  // CL_FP_CORRECTLY_ROUNDED_DIVIDE_SQRT for float
 
   std::string type_name() const;  // "CPU", "GPU", "accelerator"
   std::string summary() const;    // "0: NVIDIA H100 (NVIDIA CUDA, OpenCL 3.0 CUDA)"

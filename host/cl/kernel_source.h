@@ -18,7 +18,9 @@ const char* embedded_kernel_source();
 // is set (edit kernels without rebuilding zrak), the embedded source otherwise.
 std::string kernel_program_source();
 
-// The options of zrak's program for a traversal packet width (1, 8 or 16).
-std::string kernel_build_options(int packet_width);
+struct DeviceInfo;
+
+// The options of zrak's program on `device` for a traversal packet width (1, 8 or 16).
+std::string kernel_build_options(const DeviceInfo& device, int packet_width);
 
 }  // namespace zrak

@@ -87,9 +87,13 @@ std::string kernel_program_source() {
   return embedded_kernel_source();
 }
 
-std::string kernel_build_options(int packet_width) {
+std::string kernel_build_options(const DeviceInfo& device, int packet_width) {
   // No fast-math: traversal relies on IEEE infinities and NaNs for axis-parallel rays.
-  return "-cl-std=CL1.2 -DZK_PACKET_WIDTH=" + std::to_string(packet_width);
+  std::string options = "-cl-std=CL1.2 -DZK_PACKET_WIDTH=" + std::to_string(packet_width);
+  // OpenCL lets float division be off by 2.5 ulp; where the device can divide exactly, ask
+  // for it, so that it computes what the host reference computes.
+  if (device.correctly_rounded_divide) options += " -cl-fp32-correctly-rounded-divide-sqrt";
+  return options;
 }
 
 std::string program_cache_dir() {
@@ -179,6 +183,7 @@ void Program::store_cached(const ClContext& cl) {
     out.write(reinterpret_cast<const char*>(&n), 8);
     out.write(reinterpret_cast<const char*>(&hash), 8);
     out.write(reinterpret_cast<const char*>(binary.data()), static_cast<std::streamsize>(size));
+    out.close();
     if (!out) {
       log_debug("program cache: cannot write " + tmp + "; continuing without caching");
       fs::remove(tmp, ec);

@@ -40,7 +40,7 @@ std::vector<DevRay> shadow_rays(const Mesh& mesh, const std::vector<DevRay>& pri
                                 std::vector<uint32_t>* origin_pixel = nullptr);
 
 // One cosine-weighted hemisphere ray per hit, around the normal facing the viewer, drawn
-// from a hash of the pixel index; tmax infinity.
+// from a hash of the primary ray's index (its place in primary_rays' tile order); tmax infinity.
 std::vector<DevRay> incoherent_rays(const Mesh& mesh, const std::vector<DevRay>& primary,
                                     const std::vector<DevHit>& hits);
 

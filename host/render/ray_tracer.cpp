@@ -1,6 +1,8 @@
 #include "host/render/ray_tracer.h"
 
 #include <chrono>
+#include <cmath>
+#include <string>
 #include <limits>
 
 #include "host/device/flatten.h"
@@ -19,6 +21,11 @@ RayTracer::RayTracer(ClContext& cl, const Mesh& mesh, const KdTree& tree, int pa
 
 void RayTracer::upload_rays(const std::vector<DevRay>& rays) {
   ZK_ASSERT(rays.size() <= std::numeric_limits<zk_u32>::max(), "more rays than a batch can index");
+  // The traversal's contract (kdtree_traverse.cl): 0 <= tmin, tmax not NaN.
+  for (size_t i = 0; i < rays.size(); ++i)
+    if (!(rays[i].org_tmin.w >= 0.0f) || std::isnan(rays[i].dir_tmax.w))
+      throw Error("ray " + std::to_string(i) + ": tmin " + std::to_string(rays[i].org_tmin.w) + ", tmax " +
+                  std::to_string(rays[i].dir_tmax.w) + " (zrak traces rays with 0 <= tmin and a tmax that is a number)");
   ray_count_ = static_cast<zk_u32>(rays.size());
   rays_.upload(cl_, rays);
 }

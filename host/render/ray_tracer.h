@@ -6,6 +6,8 @@
 //   std::vector<DevHit> hits = tracer.closest(rays);       // t, id (ZK_MISS), u, v
 //   std::vector<zk_u32> blocked = tracer.occluded(rays);   // 1 = something in [tmin, tmax]
 //
+// Rays need 0 <= tmin (hits behind the origin are not searched) and a tmax that is a number
+// (+inf allowed); upload_rays() throws zrak::Error naming the first ray that has not.
 // For timing without transfers: upload_rays(), then run_closest()/run_occluded() return
 // the seconds from enqueue to finish, then download_hits()/download_occluded().
 #pragma once

@@ -1,4 +1,5 @@
 #include "host/scene/mesh.h"
+#include "host/scene/ply_check.h"
 
 #include <algorithm>
 #include <cctype>
@@ -227,12 +228,20 @@ void validate_mesh(Mesh& mesh) {
 }
 
 Mesh load_mesh(const std::string& path) {
-  if (lower_extension(path) == ".tri") return load_tri(path);
-  require_readable_file(path);
-  // Assimp rejects an empty file as "too small" (OBJ) or unknown; it simply has no triangles.
-  if (file_is_empty(path)) throw InputError(path, "contains no triangles (the file is empty)");
-  Mesh mesh = load_with_assimp(path);
-  validate_mesh(mesh);
+  Mesh mesh;
+  if (lower_extension(path) == ".tri") {
+    mesh = load_tri(path);
+  } else {
+    require_readable_file(path);
+    // Assimp rejects an empty file as "too small" (OBJ) or unknown; it simply has no triangles.
+    if (file_is_empty(path)) throw InputError(path, "contains no triangles (the file is empty)");
+    if (lower_extension(path) == ".ply") check_ply_structure(path);
+    mesh = load_with_assimp(path);
+    validate_mesh(mesh);
+  }
+  if (mesh.degenerate_count == mesh.triangle_count())
+    throw InputError(path, "all " + std::to_string(mesh.triangle_count()) +
+                               " triangles are degenerate (zero area): nothing can be hit");
   return mesh;
 }
 

@@ -1,7 +1,8 @@
 /* Front-to-back kd-tree traversal with a private stack (pbrt's algorithm; the host
  * reference is host/accel/kdtree_traverse.cpp). The stack has ZK_KD_MAX_DEPTH + 1 entries:
  * the builder never makes a deeper tree, and each level pushes at most one node.
- * any_hit != 0 stops at the first hit in [tmin, tmax]. */
+ * any_hit != 0 stops at the first hit in [tmin, tmax]. Rays have 0 <= tmin (the host checks):
+ * a plane crossed at t < 0 lies behind the whole interval. */
 
 /* Narrows [*tmin, *tmax] to one slab. A NaN (the origin on a face of an axis-parallel
  * ray) fails both comparisons and leaves the interval as it was, as on the host. */

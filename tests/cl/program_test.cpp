@@ -117,7 +117,8 @@ TEST_CASE("device choice: index, substring, ZRAK_DEVICE, and a clear error listi
   const std::vector<DeviceInfo> all = list_devices();
   REQUIRE_FALSE(all.empty());
   CHECK(select_device("0").device == all[0].device);
-  CHECK(select_device(all[0].name.substr(0, 4)).index >= 0);
+  const std::string part = all[0].name.substr(0, 4);
+  CHECK(select_device(part).name.find(part) != std::string::npos);
   {
     ScopedEnv env("ZRAK_DEVICE", "0");
     CHECK(select_device("").device == all[0].device);

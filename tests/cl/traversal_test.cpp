@@ -40,23 +40,23 @@ void check_against_brute_force(const char* name, const Mesh& mesh, const std::ve
 
 TEST_CASE("device traversal vs brute force: the Stanford bunny", "[cl]") {
   const Mesh mesh = load_mesh(test::bunny_path());
-  check_against_brute_force("bunny", mesh, test::random_rays(mesh, 100000, 1));
+  check_against_brute_force("bunny", mesh, test::random_rays(mesh, 100003, 1));  // not a multiple of 8 or 16: partial packets too
 }
 
 TEST_CASE("device traversal vs brute force: the Utah teapot", "[cl]") {
   const Mesh mesh = load_mesh(test::data_path("teapot/teapot.obj"));
-  check_against_brute_force("teapot", mesh, test::random_rays(mesh, 100000, 2));
+  check_against_brute_force("teapot", mesh, test::random_rays(mesh, 100005, 2));
 }
 
 TEST_CASE("device traversal vs brute force: a random triangle soup", "[cl]") {
   const Mesh mesh = test::random_soup(20000, 3);
-  check_against_brute_force("soup", mesh, test::random_rays(mesh, 100000, 4));
+  check_against_brute_force("soup", mesh, test::random_rays(mesh, 100007, 4));
 }
 
 TEST_CASE("device traversal vs brute force: axis-aligned planes, rays along the axes in split planes", "[cl]") {
   const Mesh mesh = test::axis_planes();
   std::vector<DevRay> rays = test::axis_rays(60000, 5);
-  const std::vector<DevRay> more = test::random_rays(mesh, 40000, 6);
+  const std::vector<DevRay> more = test::random_rays(mesh, 40001, 6);
   rays.insert(rays.end(), more.begin(), more.end());
   check_against_brute_force("axis planes", mesh, rays);
 }

@@ -5,6 +5,10 @@ file(MAKE_DIRECTORY ${BAD})
 file(WRITE ${BAD}/odd_size_rays.bin "0123456789")
 file(WRITE ${BAD}/no_rays.bin "")
 file(WRITE ${BAD}/one_triangle.obj "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+file(WRITE ${BAD}/all_degenerate.obj "v 0 0 0\nv 1 1 1\nv 2 2 2\nf 1 2 3\nf 1 1 2\n")
+# The bunny cut off in the middle of its vertices (Assimp alone would abort the process).
+file(READ ${PROJECT_SOURCE_DIR}/scenes/bunny/bun_zipper.ply BUNNY_HEAD LIMIT 50000)
+file(WRITE ${BAD}/truncated_bunny.ply "${BUNNY_HEAD}")
 
 function(zrak_cli_failure name regex)
   add_test(NAME "cli: ${name}" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.sh "${regex}" ${ARGN})
@@ -42,3 +46,23 @@ add_test(NAME "cli: render: a kernel that fails to build" COMMAND bash ${CMAKE_C
   ${ZRAK_BIN} render ${BAD}/one_triangle.obj -o ${BAD}/never.png --size 8)
 set_tests_properties("cli: render: a kernel that fails to build" PROPERTIES
   ENVIRONMENT "ZRAK_KERNEL_DIR=${BAD}/broken-kernels;ZRAK_NO_CACHE=1")
+
+# Bad rays: made by a setup test (CMake cannot write binary files).
+add_test(NAME "cli: make bad rays" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/make_bad_rays.sh ${BAD}/rays)
+set_tests_properties("cli: make bad rays" PROPERTIES FIXTURES_SETUP bad_rays)
+foreach(case "nan_direction;dz is nan" "negative_tmin;tmin is -100.*expected tmin >= 0" "minus_inf_tmax;tmax is -inf")
+  list(GET case 0 file)
+  list(GET case 1 regex)
+  zrak_cli_failure("trace: ${file}" "${file}\\.bin: ray 0: ${regex}"
+    ${ZRAK_BIN} trace --mesh ${BAD}/one_triangle.obj --rays ${BAD}/rays/${file}.bin --out ${BAD}/hits.bin)
+  set_tests_properties("cli: trace: ${file}" PROPERTIES FIXTURES_REQUIRED bad_rays)
+endforeach()
+
+zrak_cli_failure("render: a truncated PLY" "truncated_bunny\\.ply: truncated: element 'vertex' [0-9]+ of 35947"
+  ${ZRAK_BIN} render ${BAD}/truncated_bunny.ply -o ${BAD}/never.png --size 8)
+zrak_cli_failure("render: only degenerate triangles" "all_degenerate\\.obj: all 2 triangles are degenerate"
+  ${ZRAK_BIN} render ${BAD}/all_degenerate.obj -o ${BAD}/never.png --size 8)
+zrak_cli_failure("render: a huge size" "--size '100000x100000' is not WxH with sides 1\\.\\.16384"
+  ${ZRAK_BIN} render ${BAD}/one_triangle.obj -o ${BAD}/never.png --size 100000x100000)
+zrak_cli_failure("render: a size with junk after it" "--size '10x10junk' is not WxH"
+  ${ZRAK_BIN} render ${BAD}/one_triangle.obj -o ${BAD}/never.png --size 10x10junk)

@@ -132,6 +132,16 @@ struct RayResults {
   Agreement zrak_vs_embree1, embree16_vs_embree1;
 };
 
+// The build row as a rate, Mtris/s (higher is better): the same runs, inverted.
+Row build_rate(const Row& build_ms, size_t triangles) {
+  auto invert = [&](const std::optional<Summary>& ms) -> std::optional<Summary> {
+    if (!ms || ms->min <= 0.0) return std::nullopt;
+    const double per_ms = static_cast<double>(triangles) * 1e-3;  // Mtris/s = triangles / ms / 1000
+    return Summary{per_ms / ms->median, per_ms / ms->max, per_ms / ms->min};
+  };
+  return {"build   Mtris/s", false, invert(build_ms.zrak), invert(build_ms.embree1), invert(build_ms.embree16)};
+}
+
 Summary time_zrak(RayTracer& tracer, const RaySet& set, int runs, std::vector<zk_u32>& flags) {
   tracer.upload_rays(set.rays);
   const Summary s = measure(runs, [&] {
@@ -316,6 +326,7 @@ int run_bench(const BenchOptions& options) {
   if (with_embree) head += pad("embree-1", kCellWidth) + pad("embree-16", kCellWidth) + "zrak/embree-1";
   std::printf("%s\n", trim_right(head).c_str());
   print_row(build, with_embree);
+  print_row(build_rate(build, mesh.triangle_count() - mesh.degenerate_count), with_embree);
   for (const RayResults& r : results) print_row(r.row, with_embree);
   if (with_embree) {
     std::printf("zrak/embree-1 is zrak's speed over Embree's (1-ray queries): build = embree ms / zrak ms,\n"

@@ -1,7 +1,9 @@
 // zrak — command-line entry: devices, render, trace, bench.
 #include <CLI/CLI.hpp>
 
+#include <charconv>
 #include <cstdio>
+#include <string_view>
 #include <exception>
 #include <iostream>
 
@@ -12,21 +14,19 @@
 
 namespace {
 
+constexpr int kMaxImageSide = 16384;
+
+// A whole number in 1..kMaxImageSide, the whole of `s`.
+bool parse_side(std::string_view s, int& out) {
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
+  return ec == std::errc() && end == s.data() + s.size() && out >= 1 && out <= kMaxImageSide;
+}
+
 // "1024x768" or "1024" (square).
 bool parse_size(const std::string& s, int& w, int& h) {
-  int a = 0, b = 0;
-  char x = 0;
-  const int n = std::sscanf(s.c_str(), "%d%c%d", &a, &x, &b);
-  if (n == 1 && a > 0) {
-    w = h = a;
-    return true;
-  }
-  if (n == 3 && (x == 'x' || x == 'X') && a > 0 && b > 0) {
-    w = a;
-    h = b;
-    return true;
-  }
-  return false;
+  const size_t x = s.find_first_of("xX");
+  if (x == std::string::npos) return parse_side(s, w) && parse_side(s, h);
+  return parse_side(std::string_view(s).substr(0, x), w) && parse_side(std::string_view(s).substr(x + 1), h);
 }
 
 }  // namespace
@@ -67,7 +67,8 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("devices")) return zrak::cli::run_devices();
     if (render_cmd->parsed()) {
       if (!parse_size(render_size, render.width, render.height)) {
-        std::cerr << "zrak render: --size '" << render_size << "' is not WxH (e.g. 1024x768)\n";
+        std::cerr << "zrak render: --size '" << render_size << "' is not WxH with sides 1.." << kMaxImageSide
+                  << " (e.g. 1024x768)\n";
         return 2;
       }
       return zrak::cli::run_render(render);

@@ -9,6 +9,7 @@
 #include "host/cl/context.h"
 #include "host/core/check.h"
 #include "host/core/file_io.h"
+#include "host/core/math.h"
 #include "host/render/ray_tracer.h"
 #include "host/scene/mesh.h"
 #include "tools/zrak/commands.h"
@@ -42,6 +43,10 @@ std::vector<DevRay> read_rays(const std::string& path) {
     }
     if (v[4] == 0.0f && v[5] == 0.0f && v[6] == 0.0f)
       throw InputError(path, "ray " + std::to_string(i) + ": direction is (0, 0, 0)");
+    if (v[3] < 0.0f)
+      throw InputError(path, "ray " + std::to_string(i) + ": tmin is " + std::to_string(v[3]) +
+                                 " (expected tmin >= 0: hits behind the origin are not searched)");
+    if (v[7] == -kInfinity) throw InputError(path, "ray " + std::to_string(i) + ": tmax is -inf");
   }
   return rays;
 }
