@@ -40,6 +40,14 @@ void commit_temporary(const std::string& tmp, const std::string& path) {
   }
 }
 
+void check_writable_path(const std::string& path) {
+  std::error_code ec;
+  const fs::path p(path);
+  if (fs::is_directory(p, ec)) throw Error(path + ": is a directory; give a file name to write");
+  const fs::path dir = p.parent_path().empty() ? fs::path(".") : p.parent_path();
+  if (!fs::is_directory(dir, ec)) throw Error(path + ": cannot write: the directory " + dir.string() + " does not exist");
+}
+
 void write_file_atomic(const std::string& path, const void* data, size_t size) {
   const std::string tmp = temporary_path_for(path);
   {

@@ -17,6 +17,10 @@ std::string temporary_path_for(const std::string& path);
 // Renames `tmp` over `path`; on failure removes `tmp` and throws Error naming `path`.
 void commit_temporary(const std::string& tmp, const std::string& path);
 
+// Throws Error when `path` could not be written later: its directory is missing or `path`
+// is a directory. Lets a command refuse before it has done all its work.
+void check_writable_path(const std::string& path);
+
 // Writes `size` bytes atomically (temporary_path_for + commit_temporary).
 void write_file_atomic(const std::string& path, const void* data, size_t size);
 

@@ -66,3 +66,7 @@ zrak_cli_failure("render: a huge size" "--size '100000x100000' is not WxH with s
   ${ZRAK_BIN} render ${BAD}/one_triangle.obj -o ${BAD}/never.png --size 100000x100000)
 zrak_cli_failure("render: a size with junk after it" "--size '10x10junk' is not WxH"
   ${ZRAK_BIN} render ${BAD}/one_triangle.obj -o ${BAD}/never.png --size 10x10junk)
+zrak_cli_failure("render: output in a missing directory" "no/such/dir/x\\.png: cannot write: the directory .* does not exist"
+  ${ZRAK_BIN} render ${BAD}/one_triangle.obj -o ${BAD}/no/such/dir/x.png --size 8)
+zrak_cli_failure("render: output is a directory" "is a directory; give a file name"
+  ${ZRAK_BIN} render ${BAD}/one_triangle.obj -o ${BAD} --size 8)

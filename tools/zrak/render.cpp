@@ -7,6 +7,7 @@
 #include "host/accel/kdtree.h"
 #include "host/accel/triangle_wald.h"
 #include "host/cl/context.h"
+#include "host/core/file_io.h"
 #include "host/core/image_io.h"
 #include "host/render/ray_sets.h"
 #include "host/render/ray_tracer.h"
@@ -17,6 +18,7 @@ namespace zrak::cli {
 
 int run_render(const RenderOptions& o) {
   using Clock = std::chrono::steady_clock;
+  check_writable_path(o.out);
   const auto t0 = Clock::now();
   const Mesh mesh = load_mesh(o.input);
   const auto t1 = Clock::now();

@@ -73,6 +73,7 @@ int run_devices() {
 }
 
 int run_trace(const TraceOptions& o) {
+  check_writable_path(o.out);
   const Mesh mesh = load_mesh(o.mesh);
   const std::vector<DevRay> rays = read_rays(o.rays);
   const KdTree tree = build_kdtree(mesh);
