@@ -6,6 +6,7 @@ add_library(zrak_core STATIC
   scene/mesh.cpp
   scene/ply_check.cpp
   accel/triangle_wald.cpp
+  accel/primitive.cpp
   accel/kdtree_builder.cpp
   accel/kdtree_traverse.cpp
   device/flatten.cpp

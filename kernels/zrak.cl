@@ -14,6 +14,7 @@
 
 #include "lib/math.cl"
 #include "lib/intersect_triangle.cl"
+#include "lib/intersect_sphere.cl"
 #include "lib/kdtree_traverse.cl"
 #include "lib/kdtree_traverse_packet.cl"
 

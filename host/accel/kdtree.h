@@ -2,7 +2,7 @@
 //
 //   Mesh mesh = load_mesh("bunny.ply");
 //   KdTree tree = build_kdtree(mesh);                 // SAH, perfect splits, parallel
-//   std::vector<DevTriAccel> tris = flatten_triangles(mesh);
+//   std::vector<DevPrimitive> tris = flatten_primitives(mesh);
 //   DevHit hit = kd_closest(tree, tris.data(), ray);  // CPU reference traversal
 //
 // Tunables (KdBuildOptions):
@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "host/accel/primitive.h"
 #include "host/core/math.h"
 #include "host/scene/mesh.h"
 #include "kernels/shared/zrak_shared.h"
@@ -41,26 +42,30 @@ struct KdBuildOptions {
 };
 
 struct KdBuildStats {
-  size_t triangles = 0;        // triangles in the tree (degenerate ones left out)
+  size_t primitives = 0;       // triangles and spheres in the tree (degenerate ones left out)
   size_t nodes = 0;
   size_t leaves = 0;
   size_t empty_leaves = 0;
   size_t references = 0;       // leaf entries (a triangle in k leaves counts k times)
   int depth = 0;               // deepest leaf (root = 0)
   int max_depth = 0;           // the limit it was built under
-  double mean_leaf_triangles = 0.0;  // over non-empty leaves
+  double mean_leaf_primitives = 0.0;  // over non-empty leaves
   double sah_cost = 0.0;       // expected cost of a random ray, in traversal_cost units
   double build_ms = 0.0;
 };
 
 struct KdTree {
   std::vector<DevKdNode> nodes;       // root = 0; below child = this + 1
-  std::vector<zk_u32> leaf_triangles; // leaf entries: triangle ids
+  std::vector<zk_u32> leaf_primitives; // leaf entries: triangle ids
   Bounds3 bounds;                     // of the tree's triangles
   KdBuildStats stats;
 };
 
 KdTree build_kdtree(const Mesh& mesh, const KdBuildOptions& options = {});
+
+// Over a mesh's triangles (ids 0 … T-1) and spheres (ids T …); spheres with a radius that is
+// not positive are left out, like degenerate triangles.
+KdTree build_kdtree(const Mesh& mesh, const std::vector<Sphere3>& spheres, const KdBuildOptions& options = {});
 
 // The exact bounds of triangle (a, b, c) clipped to `box` (empty bounds when they miss):
 // the "perfect split" clipping of Havran and Wald.
@@ -69,11 +74,12 @@ Bounds3 clip_triangle_bounds(const Vec3& a, const Vec3& b, const Vec3& c, const 
 std::string format_stats(const KdBuildStats& s);
 
 // --- CPU reference traversal (kdtree_traverse.cpp) ----------------------------------------
-// The same front-to-back stack traversal as kernels/lib/kdtree_traverse.cl.
-DevHit kd_closest(const KdTree& tree, const DevTriAccel* tris, const DevRay& ray);
-bool kd_any(const KdTree& tree, const DevTriAccel* tris, const DevRay& ray);
+// The same front-to-back stack traversal as kernels/lib/kdtree_traverse.cl, over the
+// primitives indexed by id (flatten_primitives).
+DevHit kd_closest(const KdTree& tree, const DevPrimitive* prims, const DevRay& ray);
+bool kd_any(const KdTree& tree, const DevPrimitive* prims, const DevRay& ray);
 
-// Every triangle, no tree: the reference the traversals are tested against.
-DevHit brute_closest(const DevTriAccel* tris, size_t count, const DevRay& ray);
+// Every primitive, no tree: the reference the traversals are tested against.
+DevHit brute_closest(const DevPrimitive* prims, size_t count, const DevRay& ray);
 
 }  // namespace zrak

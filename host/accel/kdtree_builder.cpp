@@ -38,7 +38,7 @@ struct Split {
 // numbers the statistics are summed from.
 struct Output {
   std::vector<DevKdNode> nodes;
-  std::vector<zk_u32> leaf_triangles;
+  std::vector<zk_u32> leaf_primitives;
   size_t leaves = 0, empty_leaves = 0;
   int depth = 0;
   double sah_area_cost = 0.0;  // Σ cost × surface area, divided by the root's area at the end
@@ -46,7 +46,7 @@ struct Output {
   // Appends `o`, whose node indices and leaf offsets start at zero, after our own.
   void append(const Output& o) {
     const zk_u32 node_base = static_cast<zk_u32>(nodes.size());
-    const zk_u32 prim_base = static_cast<zk_u32>(leaf_triangles.size());
+    const zk_u32 prim_base = static_cast<zk_u32>(leaf_primitives.size());
     for (DevKdNode n : o.nodes) {
       if (zk_node_is_leaf(n))
         n = zk_make_leaf(zk_node_prim_offset(n) + prim_base, zk_node_prim_count(n));
@@ -54,7 +54,7 @@ struct Output {
         n = zk_make_interior(zk_node_axis(n), zk_node_split(n), zk_node_above_child(n) + node_base);
       nodes.push_back(n);
     }
-    leaf_triangles.insert(leaf_triangles.end(), o.leaf_triangles.begin(), o.leaf_triangles.end());
+    leaf_primitives.insert(leaf_primitives.end(), o.leaf_primitives.begin(), o.leaf_primitives.end());
     leaves += o.leaves;
     empty_leaves += o.empty_leaves;
     depth = std::max(depth, o.depth);
@@ -64,8 +64,14 @@ struct Output {
 
 class Builder {
  public:
-  Builder(const Mesh& mesh, const KdBuildOptions& options, int max_depth, int parallel_depth, float clip_margin)
-      : mesh_(mesh), opt_(options), max_depth_(max_depth), parallel_depth_(parallel_depth), clip_margin_(clip_margin) {}
+  Builder(const Mesh& mesh, const std::vector<Sphere3>& spheres, const KdBuildOptions& options, int max_depth,
+          int parallel_depth, float clip_margin)
+      : mesh_(mesh),
+        spheres_(spheres),
+        opt_(options),
+        max_depth_(max_depth),
+        parallel_depth_(parallel_depth),
+        clip_margin_(clip_margin) {}
 
   void build(Output& out, const Bounds3& box, std::vector<Ref> refs, int depth, int bad_refines) const {
     const size_t n = refs.size();
@@ -98,9 +104,7 @@ class Builder {
       } else if (lo >= split.pos) {
         above.push_back(r);
       } else {
-        const Vec3 a = mesh_.vertex(r.tri, 0), b = mesh_.vertex(r.tri, 1), c = mesh_.vertex(r.tri, 2);
-        const Bounds3 bb = clip_conservative(a, b, c, intersect(r.box, below_box));
-        const Bounds3 ab = clip_conservative(a, b, c, intersect(r.box, above_box));
+        const Bounds3 bb = clip_reference(r, below_box), ab = clip_reference(r, above_box);
         if (!bb.empty()) below.push_back({r.tri, bb});
         if (!ab.empty()) above.push_back({r.tri, ab});
       }
@@ -226,8 +230,8 @@ class Builder {
   void make_leaf(Output& out, const Bounds3& box, const std::vector<Ref>& refs, int depth) const {
     if (refs.size() >= (size_t(1) << 30))
       throw Error("a kd-tree leaf of " + std::to_string(refs.size()) + " triangles: more than a node can count (2^30)");
-    out.nodes.push_back(zk_make_leaf(static_cast<zk_u32>(out.leaf_triangles.size()), static_cast<zk_u32>(refs.size())));
-    for (const Ref& r : refs) out.leaf_triangles.push_back(r.tri);
+    out.nodes.push_back(zk_make_leaf(static_cast<zk_u32>(out.leaf_primitives.size()), static_cast<zk_u32>(refs.size())));
+    for (const Ref& r : refs) out.leaf_primitives.push_back(r.tri);
     ++out.leaves;
     if (refs.empty()) ++out.empty_leaves;
     out.depth = std::max(out.depth, depth);
@@ -245,7 +249,20 @@ class Builder {
     return clipped.empty() ? clipped : intersect(clipped, box);
   }
 
+  // The reference's bounds in a child: a triangle clipped exactly (perfect splits); a sphere's
+  // box cut to the child, or nothing when the sphere does not reach into it.
+  Bounds3 clip_reference(const Ref& r, const Bounds3& child) const {
+    const Bounds3 box = intersect(r.box, child);
+    if (r.tri < mesh_.triangle_count())
+      return clip_conservative(mesh_.vertex(r.tri, 0), mesh_.vertex(r.tri, 1), mesh_.vertex(r.tri, 2), box);
+    const Sphere3& s = spheres_[r.tri - mesh_.triangle_count()];
+    const Vec3 nearest = glm::clamp(s.center, child.min, child.max);
+    const float reach = s.radius + clip_margin_;
+    return glm::dot(nearest - s.center, nearest - s.center) <= reach * reach ? box : Bounds3{};
+  }
+
   const Mesh& mesh_;
+  const std::vector<Sphere3>& spheres_;
   const KdBuildOptions& opt_;
   const int max_depth_;
   const int parallel_depth_;
@@ -299,12 +316,19 @@ Bounds3 clip_triangle_bounds(const Vec3& a, const Vec3& b, const Vec3& c, const 
 }
 
 KdTree build_kdtree(const Mesh& mesh, const KdBuildOptions& options) {
+  static const std::vector<Sphere3> kNoSpheres;
+  return build_kdtree(mesh, kNoSpheres, options);
+}
+
+KdTree build_kdtree(const Mesh& mesh, const std::vector<Sphere3>& spheres, const KdBuildOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   KdTree tree;
+  if (mesh.triangle_count() + spheres.size() >= size_t(ZK_MISS))
+    throw Error("too many primitives for 32-bit ids: " + std::to_string(mesh.triangle_count() + spheres.size()));
 
-  // References for every triangle that can be hit.
+  // References for every primitive that can be hit: triangles (ids 0 … T-1), spheres (T …).
   std::vector<Ref> refs;
-  refs.reserve(mesh.triangle_count());
+  refs.reserve(mesh.triangle_count() + spheres.size());
   for (size_t i = 0; i < mesh.triangle_count(); ++i) {
     const Vec3 a = mesh.vertex(i, 0), b = mesh.vertex(i, 1), c = mesh.vertex(i, 2);
     if (is_degenerate(a, b, c)) continue;
@@ -313,6 +337,15 @@ KdTree build_kdtree(const Mesh& mesh, const KdBuildOptions& options) {
     box.extend(b);
     box.extend(c);
     refs.push_back({static_cast<uint32_t>(i), box});
+    tree.bounds.extend(box);
+  }
+  for (size_t i = 0; i < spheres.size(); ++i) {
+    const Sphere3& s = spheres[i];
+    if (!(s.radius > 0.0f) || !is_finite(s.center) || !std::isfinite(s.radius)) continue;  // nothing to hit
+    Bounds3 box;
+    box.min = s.center - Vec3(s.radius);
+    box.max = s.center + Vec3(s.radius);
+    refs.push_back({static_cast<uint32_t>(mesh.triangle_count() + i), box});
     tree.bounds.extend(box);
   }
 
@@ -332,26 +365,26 @@ KdTree build_kdtree(const Mesh& mesh, const KdBuildOptions& options) {
   const float clip_margin = tree.bounds.empty() ? 0.0f : 4e-7f * std::max({magnitude.x, magnitude.y, magnitude.z});
 
   Output out;
-  Builder(mesh, options, max_depth, parallel_depth, clip_margin).build(out, tree.bounds, std::move(refs), 0, 0);
+  Builder(mesh, spheres, options, max_depth, parallel_depth, clip_margin).build(out, tree.bounds, std::move(refs), 0, 0);
   ZK_ASSERT(out.depth <= ZK_KD_MAX_DEPTH, "kd-tree deeper than the device traversal stack");
   // The 8-byte node keeps child indices and leaf counts in 30 bits, leaf offsets in 32.
-  if (out.nodes.size() >= (size_t(1) << 30) || out.leaf_triangles.size() >= (size_t(1) << 32))
+  if (out.nodes.size() >= (size_t(1) << 30) || out.leaf_primitives.size() >= (size_t(1) << 32))
     throw Error("the kd-tree over " + std::to_string(n) + " triangles would have " + std::to_string(out.nodes.size()) +
-                " nodes and " + std::to_string(out.leaf_triangles.size()) +
+                " nodes and " + std::to_string(out.leaf_primitives.size()) +
                 " leaf entries: more than its 8-byte nodes can index (2^30 nodes, 2^32 entries)");
 
   tree.nodes = std::move(out.nodes);
-  tree.leaf_triangles = std::move(out.leaf_triangles);
+  tree.leaf_primitives = std::move(out.leaf_primitives);
   KdBuildStats& s = tree.stats;
-  s.triangles = n;
+  s.primitives = n;
   s.nodes = tree.nodes.size();
   s.leaves = out.leaves;
   s.empty_leaves = out.empty_leaves;
-  s.references = tree.leaf_triangles.size();
+  s.references = tree.leaf_primitives.size();
   s.depth = out.depth;
   s.max_depth = max_depth;
   const size_t full = s.leaves - s.empty_leaves;
-  s.mean_leaf_triangles = full > 0 ? static_cast<double>(s.references) / static_cast<double>(full) : 0.0;
+  s.mean_leaf_primitives = full > 0 ? static_cast<double>(s.references) / static_cast<double>(full) : 0.0;
   const double root_area = tree.bounds.surface_area();
   s.sah_cost = root_area > 0.0 ? out.sah_area_cost / root_area : 0.0;
   s.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -362,9 +395,9 @@ std::string format_stats(const KdBuildStats& s) {
   std::ostringstream o;
   o.setf(std::ios::fixed);
   o.precision(2);
-  o << s.triangles << " triangles, " << s.nodes << " nodes, " << s.leaves << " leaves (" << s.empty_leaves
-    << " empty), depth " << s.depth << "/" << s.max_depth << ", " << s.mean_leaf_triangles
-    << " triangles per leaf, " << s.references << " references, SAH cost " << s.sah_cost << ", built in "
+  o << s.primitives << " primitives, " << s.nodes << " nodes, " << s.leaves << " leaves (" << s.empty_leaves
+    << " empty), depth " << s.depth << "/" << s.max_depth << ", " << s.mean_leaf_primitives
+    << " primitives per leaf, " << s.references << " references, SAH cost " << s.sah_cost << ", built in "
     << s.build_ms << " ms";
   return o.str();
 }

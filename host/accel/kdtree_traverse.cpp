@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "host/accel/kdtree.h"
-#include "host/accel/triangle_wald.h"
+#include "host/accel/primitive.h"
 
 namespace zrak {
 namespace {
@@ -24,7 +24,7 @@ bool clip_to_bounds(const Bounds3& b, const Vec3& org, const Vec3& inv_dir, floa
 
 // Front-to-back traversal; `any` stops at the first hit in [tmin, tmax].
 template <bool kAny>
-DevHit traverse(const KdTree& tree, const DevTriAccel* tris, const DevRay& ray) {
+DevHit traverse(const KdTree& tree, const DevPrimitive* tris, const DevRay& ray) {
   DevHit hit{ray.dir_tmax.w, ZK_MISS, 0.0f, 0.0f};
   const Vec3 org = ray_org(ray), dir = ray_dir(ray);
   const Vec3 inv_dir(1.0f / dir.x, 1.0f / dir.y, 1.0f / dir.z);
@@ -69,9 +69,9 @@ DevHit traverse(const KdTree& tree, const DevTriAccel* tris, const DevRay& ray) 
     // Leaf: test its triangles against the whole ray interval, keep the closest.
     const zk_u32 count = zk_node_prim_count(node), offset = zk_node_prim_offset(node);
     for (zk_u32 i = 0; i < count; ++i) {
-      const zk_u32 id = tree.leaf_triangles[offset + i];
+      const zk_u32 id = tree.leaf_primitives[offset + i];
       float t, u, v;
-      if (intersect_tri_accel(tris[id], org, dir, ray_tmin, hit.t, t, u, v)) {
+      if (intersect_primitive(tris[id], org, dir, ray_tmin, hit.t, t, u, v)) {
         if (t < hit.t || hit.id == ZK_MISS) hit = {t, id, u, v};
         if (kAny) return hit;
       }
@@ -87,22 +87,22 @@ DevHit traverse(const KdTree& tree, const DevTriAccel* tris, const DevRay& ray) 
 
 }  // namespace
 
-DevHit kd_closest(const KdTree& tree, const DevTriAccel* tris, const DevRay& ray) {
+DevHit kd_closest(const KdTree& tree, const DevPrimitive* tris, const DevRay& ray) {
   DevHit h = traverse<false>(tree, tris, ray);
   if (h.id == ZK_MISS) h.t = ray.dir_tmax.w;
   return h;
 }
 
-bool kd_any(const KdTree& tree, const DevTriAccel* tris, const DevRay& ray) {
+bool kd_any(const KdTree& tree, const DevPrimitive* tris, const DevRay& ray) {
   return traverse<true>(tree, tris, ray).id != ZK_MISS;
 }
 
-DevHit brute_closest(const DevTriAccel* tris, size_t count, const DevRay& ray) {
+DevHit brute_closest(const DevPrimitive* tris, size_t count, const DevRay& ray) {
   DevHit hit{ray.dir_tmax.w, ZK_MISS, 0.0f, 0.0f};
   const Vec3 org = ray_org(ray), dir = ray_dir(ray);
   for (size_t i = 0; i < count; ++i) {
     float t, u, v;
-    if (intersect_tri_accel(tris[i], org, dir, ray.org_tmin.w, hit.t, t, u, v) && (t < hit.t || hit.id == ZK_MISS))
+    if (intersect_primitive(tris[i], org, dir, ray.org_tmin.w, hit.t, t, u, v) && (t < hit.t || hit.id == ZK_MISS))
       hit = {t, static_cast<zk_u32>(i), u, v};
   }
   return hit;

@@ -4,8 +4,8 @@
 
 namespace zrak {
 
-DevTriAccel make_tri_accel(const Vec3& a, const Vec3& b, const Vec3& c) {
-  DevTriAccel r{};
+DevPrimitive make_tri_accel(const Vec3& a, const Vec3& b, const Vec3& c) {
+  DevPrimitive r{};
   // Precompute in double: the record is built once, and rounding here would move edges.
   const DVec3 A(a), B(b), C(c);
   const DVec3 e1 = B - A, e2 = C - A;  // edges to vertex 1 (weight u) and vertex 2 (weight v)
@@ -30,7 +30,7 @@ DevTriAccel make_tri_accel(const Vec3& a, const Vec3& b, const Vec3& c) {
   return r;
 }
 
-bool intersect_tri_accel(const DevTriAccel& tri, const Vec3& org, const Vec3& dir, float tmin, float tmax,
+bool intersect_tri_accel(const DevPrimitive& tri, const Vec3& org, const Vec3& dir, float tmin, float tmax,
                          float& t_out, float& u_out, float& v_out) {
   const zk_u32 k = ZK_AS_U32(tri.n.w);
   if (k > 2) return false;

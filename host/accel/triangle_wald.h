@@ -1,5 +1,5 @@
 // Wald's projection ray/triangle test (Wald 2004, §7.1) on the precomputed 48-byte record
-// DevTriAccel (kernels/shared/zrak_shared.h). The host version here is the reference the
+// DevPrimitive (kernels/shared/zrak_shared.h). The host version here is the reference the
 // device version (kernels/lib/intersect_triangle.cl) is tested against, line for line.
 #pragma once
 
@@ -9,11 +9,11 @@
 namespace zrak {
 
 // The record of triangle (a, b, c). A degenerate triangle gets k = 3 and never hits.
-DevTriAccel make_tri_accel(const Vec3& a, const Vec3& b, const Vec3& c);
+DevPrimitive make_tri_accel(const Vec3& a, const Vec3& b, const Vec3& c);
 
 // Hit iff tmin <= t <= tmax and the hit lies inside (barycentrics >= 0, sum <= 1).
 // On a hit writes t and the barycentric weights u (vertex b) and v (vertex c).
-bool intersect_tri_accel(const DevTriAccel& tri, const Vec3& org, const Vec3& dir, float tmin,
+bool intersect_tri_accel(const DevPrimitive& tri, const Vec3& org, const Vec3& dir, float tmin,
                          float tmax, float& t, float& u, float& v);
 
 inline Vec3 ray_org(const DevRay& r) { return Vec3(r.org_tmin.x, r.org_tmin.y, r.org_tmin.z); }

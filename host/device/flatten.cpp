@@ -1,19 +1,22 @@
 #include "host/device/flatten.h"
 
-#include "host/accel/triangle_wald.h"
+#include "host/accel/primitive.h"
 
 namespace zrak {
 
-std::vector<DevTriAccel> flatten_triangles(const Mesh& mesh) {
-  std::vector<DevTriAccel> out(mesh.triangle_count());
-  for (size_t i = 0; i < out.size(); ++i) out[i] = make_tri_accel(mesh.vertex(i, 0), mesh.vertex(i, 1), mesh.vertex(i, 2));
+std::vector<DevPrimitive> flatten_primitives(const Mesh& mesh, const std::vector<Sphere3>& spheres) {
+  std::vector<DevPrimitive> out;
+  out.reserve(mesh.triangle_count() + spheres.size());
+  for (size_t i = 0; i < mesh.triangle_count(); ++i)
+    out.push_back(make_tri_accel(mesh.vertex(i, 0), mesh.vertex(i, 1), mesh.vertex(i, 2)));
+  for (const Sphere3& s : spheres) out.push_back(make_sphere_primitive(s));
   return out;
 }
 
-std::vector<DevTriAccel> flatten_leaf_triangles(const std::vector<DevTriAccel>& by_id, const KdTree& tree) {
-  std::vector<DevTriAccel> out(tree.leaf_triangles.size());
+std::vector<DevPrimitive> flatten_leaf_primitives(const std::vector<DevPrimitive>& by_id, const KdTree& tree) {
+  std::vector<DevPrimitive> out(tree.leaf_primitives.size());
   for (size_t i = 0; i < out.size(); ++i) {
-    const zk_u32 id = tree.leaf_triangles[i];
+    const zk_u32 id = tree.leaf_primitives[i];
     out[i] = by_id.at(id);
     out[i].b.w = ZK_AS_FLOAT(id);
   }

@@ -10,12 +10,13 @@
 
 namespace zrak {
 
-// Wald's record of every triangle, indexed by triangle id (degenerate ones never hit).
-std::vector<DevTriAccel> flatten_triangles(const Mesh& mesh);
+// The record of every primitive, indexed by id: the mesh's triangles (Wald's records;
+// degenerate ones never hit), then the spheres.
+std::vector<DevPrimitive> flatten_primitives(const Mesh& mesh, const std::vector<Sphere3>& spheres = {});
 
 // What the device reads: one record per leaf entry, in the tree's leaf order, each with its
 // triangle id in b.w. A leaf's triangles then lie side by side, one load each, no index list.
-std::vector<DevTriAccel> flatten_leaf_triangles(const std::vector<DevTriAccel>& by_id, const KdTree& tree);
+std::vector<DevPrimitive> flatten_leaf_primitives(const std::vector<DevPrimitive>& by_id, const KdTree& tree);
 
 DevKdInfo flatten_kd_info(const KdTree& tree);
 

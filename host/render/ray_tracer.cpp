@@ -10,13 +10,16 @@
 namespace zrak {
 
 RayTracer::RayTracer(ClContext& cl, const Mesh& mesh, const KdTree& tree, int packet_width)
+    : RayTracer(cl, flatten_primitives(mesh), tree, packet_width) {}
+
+RayTracer::RayTracer(ClContext& cl, const std::vector<DevPrimitive>& primitives, const KdTree& tree, int packet_width)
     : cl_(cl),
       packet_width_(packet_width > 0 ? packet_width : cl.default_packet_width()),
       closest_kernel_(cl.program(packet_width_), "intersect_closest"),
       any_kernel_(cl.program(packet_width_), "intersect_any"),
       info_(flatten_kd_info(tree)) {
   nodes_.upload(cl_, tree.nodes);
-  leaf_triangles_.upload(cl_, flatten_leaf_triangles(flatten_triangles(mesh), tree));
+  leaf_primitives_.upload(cl_, flatten_leaf_primitives(primitives, tree));
 }
 
 void RayTracer::upload_rays(const std::vector<DevRay>& rays) {
@@ -32,13 +35,13 @@ void RayTracer::upload_rays(const std::vector<DevRay>& rays) {
 
 double RayTracer::run_closest() {
   hits_.reserve(cl_, ray_count_);
-  closest_kernel_.set_args(rays_, hits_, ray_count_, nodes_, leaf_triangles_, info_);
+  closest_kernel_.set_args(rays_, hits_, ray_count_, nodes_, leaf_primitives_, info_);
   return run(closest_kernel_);
 }
 
 double RayTracer::run_occluded() {
   occluded_.reserve(cl_, ray_count_);
-  any_kernel_.set_args(rays_, occluded_, ray_count_, nodes_, leaf_triangles_, info_);
+  any_kernel_.set_args(rays_, occluded_, ray_count_, nodes_, leaf_primitives_, info_);
   return run(any_kernel_);
 }
 

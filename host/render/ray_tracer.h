@@ -27,6 +27,8 @@ class RayTracer {
  public:
   // packet_width: rays per work item (0: the device's default, see ClContext).
   RayTracer(ClContext& cl, const Mesh& mesh, const KdTree& tree, int packet_width = 0);
+  // Over any primitives (flatten_primitives) and the tree built over them.
+  RayTracer(ClContext& cl, const std::vector<DevPrimitive>& primitives, const KdTree& tree, int packet_width = 0);
   int packet_width() const { return packet_width_; }
 
   std::vector<DevHit> closest(const std::vector<DevRay>& rays);
@@ -44,7 +46,7 @@ class RayTracer {
   Kernel closest_kernel_;
   Kernel any_kernel_;
   ClBuffer<DevKdNode> nodes_;
-  ClBuffer<DevTriAccel> leaf_triangles_;  // Wald records in leaf order (flatten_leaf_triangles)
+  ClBuffer<DevPrimitive> leaf_primitives_;  // Wald records in leaf order (flatten_leaf_primitives)
   DevKdInfo info_;
   ClBuffer<DevRay> rays_;
   ClBuffer<DevHit> hits_;

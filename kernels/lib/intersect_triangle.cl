@@ -1,8 +1,8 @@
 /* Wald's projection test on the precomputed record (kernels/shared/zrak_shared.h,
- * DevTriAccel). The host reference is host/accel/triangle_wald.cpp; keep them in step.
+ * DevPrimitive). The host reference is host/accel/triangle_wald.cpp; keep them in step.
  * Hit iff tmin <= t <= tmax and the point is inside; writes t and the barycentric weights
  * u (vertex 1) and v (vertex 2). */
-inline int zk_intersect_triangle(__global const DevTriAccel* tri, float3 org, float3 dir, float tmin,
+inline int zk_intersect_triangle(__global const DevPrimitive* tri, float3 org, float3 dir, float tmin,
                                  float tmax, float* t_out, float* u_out, float* v_out) {
   const float4 n = tri->n;
   const uint k = as_uint(n.w);

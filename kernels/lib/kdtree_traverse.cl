@@ -26,7 +26,14 @@ inline int zk_clip_to_box(float3 bmin, float3 bmax, float3 org, float3 inv_dir, 
   return *tmin <= *tmax;
 }
 
-inline DevHit zk_kd_traverse(__global const DevKdNode* nodes, __global const DevTriAccel* leaf_tris,
+/* A triangle or a sphere, by the record's kind. */
+inline int zk_intersect_primitive(__global const DevPrimitive* p, float3 org, float3 dir, float tmin, float tmax,
+                                  float* t, float* u, float* v) {
+  return as_uint(p->n.w) == ZK_PRIM_SPHERE ? zk_intersect_sphere(p, org, dir, tmin, tmax, t, u, v)
+                                           : zk_intersect_triangle(p, org, dir, tmin, tmax, t, u, v);
+}
+
+inline DevHit zk_kd_traverse(__global const DevKdNode* nodes, __global const DevPrimitive* leaf_tris,
                              DevKdInfo info, DevRay ray, int any_hit) {
   DevHit hit;
   hit.t = ray.dir_tmax.w;
@@ -80,15 +87,15 @@ inline DevHit zk_kd_traverse(__global const DevKdNode* nodes, __global const Dev
       }
       continue;
     }
-    /* Leaf: test its triangles against the whole ray interval, keep the closest. */
+    /* Leaf: test its primitives against the whole ray interval, keep the closest. */
     const uint count = zk_node_prim_count(node), offset = zk_node_prim_offset(node);
     for (uint i = 0; i < count; ++i) {
-      __global const DevTriAccel* tri = leaf_tris + offset + i;
+      __global const DevPrimitive* prim = leaf_tris + offset + i;
       float t, u, v;
-      if (zk_intersect_triangle(tri, org, dir, ray_tmin, hit.t, &t, &u, &v) &&
+      if (zk_intersect_primitive(prim, org, dir, ray_tmin, hit.t, &t, &u, &v) &&
           (t < hit.t || hit.id == ZK_MISS)) {
         hit.t = t;
-        hit.id = as_uint(tri->b.w);
+        hit.id = as_uint(prim->b.w);
         hit.u = u;
         hit.v = v;
         if (any_hit) return hit;

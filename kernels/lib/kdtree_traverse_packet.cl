@@ -72,7 +72,7 @@ inline void zk_clip_slab_packet(zk_pf ta, zk_pf tb, zk_pf* tmin, zk_pf* tmax) {
 }
 
 /* Wald's test (zk_intersect_triangle) for every lane; updates the lanes it hits closer. */
-inline zk_pi zk_intersect_triangle_packet(__global const DevTriAccel* tri, const ZkPacket* p, ZkPacketHit* hit) {
+inline zk_pi zk_intersect_triangle_packet(__global const DevPrimitive* tri, const ZkPacket* p, ZkPacketHit* hit) {
   const float4 n = tri->n;
   const uint k = as_uint(n.w);
   if (k > 2u) return (zk_pi)(0);
@@ -98,7 +98,35 @@ inline zk_pi zk_intersect_triangle_packet(__global const DevTriAccel* tri, const
   return m;
 }
 
-inline ZkPacketHit zk_kd_traverse_packet(__global const DevKdNode* nodes, __global const DevTriAccel* leaf_tris,
+/* The sphere test (zk_intersect_sphere) for every lane; updates the lanes it hits closer. */
+inline zk_pi zk_intersect_sphere_packet(__global const DevPrimitive* s, const ZkPacket* p, ZkPacketHit* hit) {
+  const float4 n = s->n, b4 = s->b;
+  const zk_pf ocx = p->ox - n.x, ocy = p->oy - n.y, ocz = p->oz - n.z;
+  const float r2 = b4.y;
+  const zk_pf a = p->dx * p->dx + p->dy * p->dy + p->dz * p->dz;
+  const zk_pf b = ocx * p->dx + ocy * p->dy + ocz * p->dz;
+  const zk_pf f = b / a;
+  const zk_pf lx = ocx - f * p->dx, ly = ocy - f * p->dy, lz = ocz - f * p->dz;
+  const zk_pf disc = r2 - (lx * lx + ly * ly + lz * lz);
+  zk_pi m = disc >= 0.0f;
+  if (!any(m)) return m;
+  const zk_pf c = (ocx * ocx + ocy * ocy + ocz * ocz) - r2;
+  const zk_pf q = -b - copysign(sqrt(a * disc), b);
+  const zk_pf t0 = c / q, t1 = q / a;
+  const zk_pf near = fmin(t0, t1), far = fmax(t0, t1);
+  const zk_pi near_ok = (near >= p->tmin) & (near <= hit->t);
+  const zk_pi far_ok = (far >= p->tmin) & (far <= hit->t);
+  const zk_pf t = select(far, near, near_ok);
+  m &= near_ok | far_ok;
+  m &= (t < hit->t) | (hit->id == (zk_pu)(ZK_MISS));
+  hit->t = select(hit->t, t, m);
+  hit->u = select(hit->u, (zk_pf)(0.0f), m);
+  hit->v = select(hit->v, (zk_pf)(0.0f), m);
+  hit->id = select(hit->id, (zk_pu)(as_uint(b4.w)), m);
+  return m;
+}
+
+inline ZkPacketHit zk_kd_traverse_packet(__global const DevKdNode* nodes, __global const DevPrimitive* leaf_tris,
                                          DevKdInfo info, const ZkPacket* p, int any_hit) {
   ZkPacketHit hit;
   hit.t = p->tmax;
@@ -196,7 +224,9 @@ inline ZkPacketHit zk_kd_traverse_packet(__global const DevKdNode* nodes, __glob
       } else {
         const uint count = zk_node_prim_count(node), offset = zk_node_prim_offset(node);
         for (uint i = 0; i < count; ++i) {
-          const zk_pi m = zk_intersect_triangle_packet(leaf_tris + offset + i, p, &hit);
+          __global const DevPrimitive* prim = leaf_tris + offset + i;
+          const zk_pi m = as_uint(prim->n.w) == ZK_PRIM_SPHERE ? zk_intersect_sphere_packet(prim, p, &hit)
+                                                               : zk_intersect_triangle_packet(prim, p, &hit);
           if (any_hit) {
             done |= m;
             if (all(done)) return hit;

@@ -85,20 +85,26 @@ static ZK_INLINE DevKdNode zk_make_leaf(zk_u32 prim_offset, zk_u32 prim_count) {
 }
 
 /* ---------------------------------------------------------------------------------------
- * Wald's precomputed triangle record (Wald 2004, §7.1), 48 bytes, indexed by triangle id.
- * k is the dominant axis of the normal, u = (k+1)%3, v = (k+2)%3. With the hit point
- * projected to (hu, hv):
- *   t     = (n_d - o[k] - n_u*o[u] - n_v*o[v]) / (d[k] + n_u*d[u] + n_v*d[v])
- *   beta  = hu*b_u + hv*b_v + b_d     (weight of vertex 1, Embree's u)
- *   gamma = hu*c_u + hv*c_v + c_d     (weight of vertex 2, Embree's v)
- * A degenerate triangle has k = 3 and never reports a hit. The device reads these records
- * in leaf order (one per leaf entry, host/device/flatten.h) with the triangle id in b.w.
+ * A primitive the kd-tree holds, 48 bytes: a triangle as Wald's precomputed record (Wald
+ * 2004, §7.1), or a sphere. The kind is in n.w (as uint bits):
+ *   k = 0, 1, 2  a triangle; k is the dominant axis of its normal, u = (k+1)%3, v = (k+2)%3.
+ *                With the hit point projected to (hu, hv):
+ *     t     = (n_d - o[k] - n_u*o[u] - n_v*o[v]) / (d[k] + n_u*d[u] + n_v*d[v])
+ *     beta  = hu*b_u + hv*b_v + b_d     (weight of vertex 1, Embree's u)
+ *     gamma = hu*c_u + hv*c_v + c_d     (weight of vertex 2, Embree's v)
+ *   k = 3        a degenerate triangle: never hit.
+ *   k = 4        a sphere: n.xyz = centre, b.x = radius, b.y = radius²; hits report u = v = 0.
+ * Primitive ids: a mesh's triangles first (0 … T-1), then its spheres (T …). The device reads
+ * the records in leaf order (one per leaf entry, host/device/flatten.h) with the id in b.w.
  * ------------------------------------------------------------------------------------- */
-typedef struct DevTriAccel {
-  zk_f4 n; /* offset  0: n_u, n_v, n_d, k (as uint bits) */
-  zk_f4 b; /* offset 16: b_u, b_v, b_d, triangle id (as uint bits) */
-  zk_f4 c; /* offset 32: c_u, c_v, c_d, pad */
-} DevTriAccel; /* total: 48 bytes */
+#define ZK_PRIM_DEGENERATE 3u
+#define ZK_PRIM_SPHERE 4u
+
+typedef struct DevPrimitive {
+  zk_f4 n; /* offset  0: triangle n_u, n_v, n_d | sphere centre; kind k (as uint bits) */
+  zk_f4 b; /* offset 16: triangle b_u, b_v, b_d | sphere radius, radius², 0; primitive id (uint bits) */
+  zk_f4 c; /* offset 32: triangle c_u, c_v, c_d | sphere 0, 0, 0; pad */
+} DevPrimitive; /* total: 48 bytes */
 
 /* ---------------------------------------------------------------------------------------
  * Ray and hit records: exactly the records of `zrak trace`'s RAYS.bin and HITS.bin.
@@ -131,10 +137,10 @@ typedef struct DevKdInfo {
   S(DevKdNode, 8, 4)                \
   F(DevKdNode, word0, 0)            \
   F(DevKdNode, word1, 4)            \
-  S(DevTriAccel, 48, 16)            \
-  F(DevTriAccel, n, 0)              \
-  F(DevTriAccel, b, 16)             \
-  F(DevTriAccel, c, 32)             \
+  S(DevPrimitive, 48, 16)            \
+  F(DevPrimitive, n, 0)              \
+  F(DevPrimitive, b, 16)             \
+  F(DevPrimitive, c, 32)             \
   S(DevRay, 32, 16)                 \
   F(DevRay, org_tmin, 0)            \
   F(DevRay, dir_tmax, 16)           \

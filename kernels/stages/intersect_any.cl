@@ -4,7 +4,7 @@
  * Work:   one work item per ZK_PACKET_WIDTH rays (1 on GPUs, a SIMD packet on CPUs).
  * Next stage: shading's light accumulation (the renderer) or the caller. */
 __kernel void intersect_any(__global const DevRay* rays, __global uint* occluded, uint count,
-                            __global const DevKdNode* nodes, __global const DevTriAccel* leaf_tris, DevKdInfo info) {
+                            __global const DevKdNode* nodes, __global const DevPrimitive* leaf_tris, DevKdInfo info) {
 #if ZK_PACKET_WIDTH > 1
   const uint first = get_global_id(0) * ZK_PACKET_WIDTH;
   if (first >= count) return;

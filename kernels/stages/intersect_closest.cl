@@ -5,7 +5,7 @@
  * Work:   one work item per ZK_PACKET_WIDTH rays (1 on GPUs, a SIMD packet on CPUs).
  * Next stage: shading (the renderer) or the caller reading hits (`zrak trace`). */
 __kernel void intersect_closest(__global const DevRay* rays, __global DevHit* hits, uint count,
-                                __global const DevKdNode* nodes, __global const DevTriAccel* leaf_tris, DevKdInfo info) {
+                                __global const DevKdNode* nodes, __global const DevPrimitive* leaf_tris, DevKdInfo info) {
 #if ZK_PACKET_WIDTH > 1
   const uint first = get_global_id(0) * ZK_PACKET_WIDTH;
   if (first >= count) return;

@@ -12,13 +12,14 @@ using namespace zrak;
 namespace {
 
 // Every traversal the device has: one ray per work item (GPUs) and SIMD packets (CPUs).
-void check_against_brute_force(const char* name, const Mesh& mesh, const std::vector<DevRay>& rays) {
+void check_against_brute_force(const char* name, const Mesh& mesh, const std::vector<DevRay>& rays,
+                               const std::vector<Sphere3>& spheres = {}) {
   ClContext& cl = test_cl_context();
-  const KdTree tree = build_kdtree(mesh);
-  const std::vector<DevTriAccel> tris = flatten_triangles(mesh);
-  const std::vector<DevHit> reference = test::brute_force(mesh, tris, rays);
+  const KdTree tree = build_kdtree(mesh, spheres);
+  const std::vector<DevPrimitive> tris = flatten_primitives(mesh, spheres);
+  const std::vector<DevHit> reference = test::brute_force(mesh, spheres, tris, rays);
   for (const int width : {1, 8, 16}) {
-    RayTracer tracer(cl, mesh, tree, width);
+    RayTracer tracer(cl, tris, tree, width);
     const std::vector<DevHit> hits = tracer.closest(rays);
     const std::vector<zk_u32> occluded = tracer.occluded(rays);
     const test::Agreement a = test::compare_hits(tris, rays, reference, hits, 1e-5);
@@ -59,6 +60,12 @@ TEST_CASE("device traversal vs brute force: axis-aligned planes, rays along the 
   const std::vector<DevRay> more = test::random_rays(mesh, 40001, 6);
   rays.insert(rays.end(), more.begin(), more.end());
   check_against_brute_force("axis planes", mesh, rays);
+}
+
+TEST_CASE("device traversal vs brute force: triangles and spheres together", "[cl]") {
+  const Mesh soup = test::random_soup(5000, 8);
+  const std::vector<Sphere3> spheres = test::random_spheres(2000, 9);
+  check_against_brute_force("triangles and spheres", soup, test::random_rays(soup, spheres, 100003, 10), spheres);
 }
 
 TEST_CASE("device traversal: an empty mesh is missed by every ray", "[cl]") {

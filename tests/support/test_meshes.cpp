@@ -3,7 +3,7 @@
 #include <cmath>
 #include <random>
 
-#include "host/accel/triangle_wald.h"
+#include "host/accel/primitive.h"
 
 namespace zrak::test {
 
@@ -67,9 +67,28 @@ Mesh axis_planes() {
 }
 
 std::vector<DevRay> random_rays(const Mesh& mesh, size_t count, uint32_t seed) {
+  return random_rays(mesh, {}, count, seed);
+}
+
+std::vector<Sphere3> random_spheres(size_t count, uint32_t seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<float> u01(0.0f, 1.0f);
-  const Bounds3 b = mesh.bounds();
+  std::vector<Sphere3> out(count);
+  for (Sphere3& s : out) {
+    s.center = Vec3(u01(rng), u01(rng), u01(rng));
+    s.radius = 0.002f * std::pow(100.0f, u01(rng));
+  }
+  return out;
+}
+
+std::vector<DevRay> random_rays(const Mesh& mesh, const std::vector<Sphere3>& spheres, size_t count, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u01(0.0f, 1.0f);
+  Bounds3 b = mesh.bounds();
+  for (const Sphere3& s : spheres) {
+    b.extend(s.center - Vec3(s.radius));
+    b.extend(s.center + Vec3(s.radius));
+  }
   const Vec3 lo = b.min - 0.5f * b.extent(), ext = 2.0f * b.extent();
   std::vector<DevRay> rays;
   rays.reserve(count);
@@ -80,6 +99,11 @@ std::vector<DevRay> random_rays(const Mesh& mesh, size_t count, uint32_t seed) {
     if (kind == 0) {  // anywhere around the mesh, any direction
       o = lo + Vec3(u01(rng), u01(rng), u01(rng)) * ext;
       d = random_unit_vector(rng);
+    } else if (kind == 1 && !spheres.empty() && (mesh.triangle_count() == 0 || u01(rng) < 0.5f)) {
+      // aimed at a point inside a random sphere: mostly hits
+      o = lo + Vec3(u01(rng), u01(rng), u01(rng)) * ext;
+      const Sphere3& s = spheres[std::min(spheres.size() - 1, static_cast<size_t>(u01(rng) * spheres.size()))];
+      d = s.center + 0.9f * s.radius * random_unit_vector(rng) - o;
     } else if (kind == 1) {  // aimed at a point on a random triangle: mostly hits
       o = lo + Vec3(u01(rng), u01(rng), u01(rng)) * ext;
       const size_t t = std::min(mesh.triangle_count() - 1, static_cast<size_t>(u01(rng) * mesh.triangle_count()));
@@ -136,14 +160,29 @@ std::vector<DevRay> axis_rays(size_t count, uint32_t seed) {
 
 namespace zrak::test {
 
-std::vector<DevHit> brute_force(const Mesh& mesh, const std::vector<DevTriAccel>& tris,
+std::vector<DevHit> brute_force(const Mesh& mesh, const std::vector<DevPrimitive>& tris,
                                 const std::vector<DevRay>& rays) {
+  return brute_force(mesh, {}, tris, rays);
+}
+
+std::vector<DevHit> brute_force(const Mesh& mesh, const std::vector<Sphere3>& spheres,
+                                const std::vector<DevPrimitive>& tris, const std::vector<DevRay>& rays) {
   constexpr size_t kGroup = 64;
   std::vector<Bounds3> groups((tris.size() + kGroup - 1) / kGroup);
-  for (size_t i = 0; i < tris.size(); ++i)
-    for (int k = 0; k < 3; ++k) groups[i / kGroup].extend(mesh.vertex(i, k));
+  Bounds3 all;
+  for (size_t i = 0; i < tris.size(); ++i) {
+    Bounds3 b;
+    if (i < mesh.triangle_count()) {
+      for (int k = 0; k < 3; ++k) b.extend(mesh.vertex(i, k));
+    } else {
+      const Sphere3& s = spheres.at(i - mesh.triangle_count());
+      b.min = s.center - Vec3(s.radius);
+      b.max = s.center + Vec3(s.radius);
+    }
+    groups[i / kGroup].extend(b);
+    all.extend(b);
+  }
   // Padding: far more than the rounding of the slab test below, so it never culls a hit.
-  const Bounds3 all = mesh.bounds();
   const float pad = all.empty() ? 0.0f : 1e-4f * glm::length(all.extent());
   for (Bounds3& g : groups) g.min -= Vec3(pad), g.max += Vec3(pad);
 
@@ -168,7 +207,7 @@ std::vector<DevHit> brute_force(const Mesh& mesh, const std::vector<DevTriAccel>
       const size_t end = std::min(tris.size(), (g + 1) * kGroup);
       for (size_t i = g * kGroup; i < end; ++i) {
         float t, u, v;
-        if (intersect_tri_accel(tris[i], org, dir, ray.org_tmin.w, hit.t, t, u, v) &&
+        if (intersect_primitive(tris[i], org, dir, ray.org_tmin.w, hit.t, t, u, v) &&
             (t < hit.t || hit.id == ZK_MISS))
           hit = {t, static_cast<zk_u32>(i), u, v};
       }
@@ -189,11 +228,17 @@ std::vector<DevHit> brute_force(const Mesh& mesh, const std::vector<DevTriAccel>
 }
 
 namespace {
-// Distance (in barycentric units) of a hit from the nearest edge of its triangle.
-float edge_margin(const DevHit& h) { return std::min({h.u, h.v, 1.0f - h.u - h.v}); }
+// Whether a hit is one float rounding could lose: within 1e-5 (barycentric) of a triangle's
+// edge, or on a ray that passes within 1e-4 of the radius of a sphere's centre (tangent).
+bool grazes(const DevPrimitive& p, const DevRay& ray, const DevHit& h) {
+  if (ZK_AS_U32(p.n.w) != ZK_PRIM_SPHERE) return std::min({h.u, h.v, 1.0f - h.u - h.v}) < 1e-5f;
+  const DVec3 c(p.n.x, p.n.y, p.n.z), o(ray_org(ray)), d = glm::normalize(DVec3(ray_dir(ray)));
+  const double miss_distance = glm::length((o - c) - glm::dot(o - c, d) * d);
+  return std::fabs(miss_distance - p.b.x) < 1e-4 * p.b.x;
+}
 }  // namespace
 
-Agreement compare_hits(const std::vector<DevTriAccel>& tris, const std::vector<DevRay>& rays,
+Agreement compare_hits(const std::vector<DevPrimitive>& tris, const std::vector<DevRay>& rays,
                        const std::vector<DevHit>& reference, const std::vector<DevHit>& tested, double tolerance) {
   Agreement a;
   a.rays = rays.size();
@@ -215,7 +260,7 @@ Agreement compare_hits(const std::vector<DevTriAccel>& tris, const std::vector<D
         }
         // A tie: the tested triangle really is hit at that distance too.
         float t, u, v;
-        if (intersect_tri_accel(tris[h.id], ray_org(rays[i]), ray_dir(rays[i]), rays[i].org_tmin.w,
+        if (intersect_primitive(tris[h.id], ray_org(rays[i]), ray_dir(rays[i]), rays[i].org_tmin.w,
                                 rays[i].dir_tmax.w, t, u, v) &&
             std::fabs(static_cast<double>(t) - r.t) <= tolerance * std::fabs(static_cast<double>(r.t))) {
           ++a.ties;
@@ -224,7 +269,7 @@ Agreement compare_hits(const std::vector<DevTriAccel>& tris, const std::vector<D
       }
     }
     // Hit/miss (or which surface) differ: acceptable only where a hit grazes an edge.
-    const bool graze = (r.id != ZK_MISS && edge_margin(r) < 1e-5f) || (h.id != ZK_MISS && edge_margin(h) < 1e-5f);
+    const bool graze = (r.id != ZK_MISS && grazes(tris[r.id], rays[i], r)) || (h.id != ZK_MISS && grazes(tris[h.id], rays[i], h));
     ++(graze ? a.edge_cases : a.wrong);
   }
   return a;

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "host/accel/primitive.h"
 #include "host/scene/mesh.h"
 #include "kernels/shared/zrak_shared.h"
 
@@ -24,6 +25,11 @@ Mesh axis_planes();
 // sphere, rays aimed at random points of random triangles, rays starting inside the bounds,
 // and random [tmin, tmax] windows. Seeded.
 std::vector<DevRay> random_rays(const Mesh& mesh, size_t count, uint32_t seed);
+// The same over a mesh and spheres: half the aimed rays aim at random spheres.
+std::vector<DevRay> random_rays(const Mesh& mesh, const std::vector<Sphere3>& spheres, size_t count, uint32_t seed);
+
+// `count` spheres in the unit cube, radii 0.002 … 0.2, some overlapping, seeded.
+std::vector<Sphere3> random_spheres(size_t count, uint32_t seed);
 
 // Rays running exactly along the axes, lying in the planes of axis_planes().
 std::vector<DevRay> axis_rays(size_t count, uint32_t seed);
@@ -36,8 +42,10 @@ namespace zrak::test {
 // bit for bit. To be fast enough for 100k rays on 200k triangles it skips runs of 64
 // consecutive triangles whose (padded) bounding box the ray misses, which cannot change the
 // answer; a test checks it against plain brute_closest.
-std::vector<DevHit> brute_force(const Mesh& mesh, const std::vector<DevTriAccel>& tris,
+std::vector<DevHit> brute_force(const Mesh& mesh, const std::vector<DevPrimitive>& tris,
                                 const std::vector<DevRay>& rays);
+std::vector<DevHit> brute_force(const Mesh& mesh, const std::vector<Sphere3>& spheres,
+                                const std::vector<DevPrimitive>& prims, const std::vector<DevRay>& rays);
 
 // How a traversal's answers compare with brute force's.
 struct Agreement {
@@ -50,7 +58,7 @@ struct Agreement {
 };
 
 // `tolerance`: relative t difference allowed.
-Agreement compare_hits(const std::vector<DevTriAccel>& tris, const std::vector<DevRay>& rays,
+Agreement compare_hits(const std::vector<DevPrimitive>& tris, const std::vector<DevRay>& rays,
                        const std::vector<DevHit>& reference, const std::vector<DevHit>& tested, double tolerance);
 
 }  // namespace zrak::test

@@ -35,7 +35,7 @@ Invariants check_tree(const Mesh& mesh, const KdTree& tree) {
       inv.empty_leaves += count == 0;
       inv.references += count;
       std::vector<bool> listed(mesh.triangle_count(), false);
-      for (zk_u32 i = 0; i < count; ++i) listed.at(tree.leaf_triangles.at(offset + i)) = true;
+      for (zk_u32 i = 0; i < count; ++i) listed.at(tree.leaf_primitives.at(offset + i)) = true;
       for (size_t t = 0; t < mesh.triangle_count(); ++t) {
         const Vec3 a = mesh.vertex(t, 0), b = mesh.vertex(t, 1), c = mesh.vertex(t, 2);
         if (is_degenerate(a, b, c) || intersect(tri_bounds[t], box).empty()) continue;
@@ -85,7 +85,7 @@ TEST_CASE("kd-tree invariants on a random soup, the axis planes and the teapot",
       CHECK(tree.stats.sah_cost > 0.0);
       // A real split happened and leaves are small: the SAH is doing its job.
       CHECK(tree.stats.leaves > 1);
-      CHECK(tree.stats.mean_leaf_triangles < 16.0);
+      CHECK(tree.stats.mean_leaf_primitives < 16.0);
     }
   }
 }
@@ -100,7 +100,7 @@ TEST_CASE("kd-tree: the parallel build makes the same tree as the serial one", "
     REQUIRE(a.nodes[i].word0 == b.nodes[i].word0);
     REQUIRE(a.nodes[i].word1 == b.nodes[i].word1);
   }
-  CHECK(a.leaf_triangles == b.leaf_triangles);
+  CHECK(a.leaf_primitives == b.leaf_primitives);
 }
 
 TEST_CASE("kd-tree: depth limit, empty and degenerate input", "[accel]") {
@@ -123,8 +123,8 @@ TEST_CASE("kd-tree: depth limit, empty and degenerate input", "[accel]") {
   validate_mesh(flat);
   CHECK(flat.degenerate_count == 2);
   const KdTree t = build_kdtree(flat);
-  CHECK(t.stats.triangles == 0);
-  CHECK(t.leaf_triangles.empty());
+  CHECK(t.stats.primitives == 0);
+  CHECK(t.leaf_primitives.empty());
 }
 
 TEST_CASE("clip_triangle_bounds is the exact box of the clipped triangle", "[accel]") {

@@ -13,6 +13,7 @@ TEST_CASE("CPU kd-tree traversal agrees with brute force", "[accel]") {
     const char* name;
     Mesh mesh;
     std::vector<DevRay> rays;
+    std::vector<Sphere3> spheres = {};
   };
   std::vector<Case> cases;
   {
@@ -27,10 +28,16 @@ TEST_CASE("CPU kd-tree traversal agrees with brute force", "[accel]") {
     rays.insert(rays.end(), more.begin(), more.end());
     cases.push_back({"axis planes", std::move(planes), std::move(rays)});
   }
+  {
+    Mesh soup = test::random_soup(1500, 25);
+    std::vector<Sphere3> spheres = test::random_spheres(500, 26);
+    std::vector<DevRay> rays = test::random_rays(soup, spheres, 20000, 27);
+    cases.push_back({"triangles and spheres", std::move(soup), std::move(rays), std::move(spheres)});
+  }
   for (const Case& c : cases) {
-    const KdTree tree = build_kdtree(c.mesh);
-    const std::vector<DevTriAccel> tris = flatten_triangles(c.mesh);
-    const std::vector<DevHit> reference = test::brute_force(c.mesh, tris, c.rays);
+    const KdTree tree = build_kdtree(c.mesh, c.spheres);
+    const std::vector<DevPrimitive> tris = flatten_primitives(c.mesh, c.spheres);
+    const std::vector<DevHit> reference = test::brute_force(c.mesh, c.spheres, tris, c.rays);
     std::vector<DevHit> kd(c.rays.size());
     size_t any_mismatch = 0;
     for (size_t i = 0; i < c.rays.size(); ++i) {
@@ -49,7 +56,7 @@ TEST_CASE("CPU kd-tree traversal agrees with brute force", "[accel]") {
 
 TEST_CASE("the tests' culled brute force gives exactly brute_closest's answers", "[accel]") {
   const Mesh mesh = load_mesh(test::data_path("teapot/teapot.obj"));
-  const std::vector<DevTriAccel> tris = flatten_triangles(mesh);
+  const std::vector<DevPrimitive> tris = flatten_primitives(mesh);
   std::vector<DevRay> rays = test::random_rays(mesh, 8000, 31);
   const std::vector<DevRay> axis = test::axis_rays(2000, 32);
   rays.insert(rays.end(), axis.begin(), axis.end());

@@ -84,7 +84,7 @@ TEST_CASE("Wald's test matches a double-precision reference on random triangles"
 
 TEST_CASE("Wald's test on edges and vertices hits exactly there", "[accel]") {
   const Vec3 a(0, 0, 0), b(1, 0, 0), c(0, 1, 0);
-  const DevTriAccel tri = make_tri_accel(a, b, c);
+  const DevPrimitive tri = make_tri_accel(a, b, c);
   const Vec3 d(0, 0, -1);
   // Points on the boundary with coordinates exact in binary: the test must include them.
   const Vec3 points[] = {a, b, c, {0.5f, 0, 0}, {0, 0.5f, 0}, {0.5f, 0.5f, 0}, {0.25f, 0.75f, 0}};
@@ -105,7 +105,7 @@ TEST_CASE("Wald's test on edges and vertices hits exactly there", "[accel]") {
 }
 
 TEST_CASE("Wald's test: parallel rays, degenerate triangles, the t window", "[accel]") {
-  const DevTriAccel tri = make_tri_accel({0, 0, 0}, {1, 0, 0}, {0, 1, 0});
+  const DevPrimitive tri = make_tri_accel({0, 0, 0}, {1, 0, 0}, {0, 1, 0});
   float t, u, v;
   // Parallel to the plane, above it and in it.
   CHECK_FALSE(intersect_tri_accel(tri, {0.2f, 0.2f, 1}, {1, 0, 0}, 0.0f, kInfinity, t, u, v));
@@ -119,7 +119,7 @@ TEST_CASE("Wald's test: parallel rays, degenerate triangles, the t window", "[ac
   const Vec3 degenerate[][3] = {{{0, 0, 0}, {1, 1, 1}, {2, 2, 2}}, {{1, 1, 1}, {1, 1, 1}, {1, 1, 1}},
                                 {{0, 0, 0}, {0, 0, 0}, {0, 1, 0}}};
   for (const auto& d : degenerate) {
-    const DevTriAccel r = make_tri_accel(d[0], d[1], d[2]);
+    const DevPrimitive r = make_tri_accel(d[0], d[1], d[2]);
     CHECK(ZK_AS_U32(r.n.w) == 3u);
     CHECK(is_degenerate(d[0], d[1], d[2]));
     CHECK_FALSE(intersect_tri_accel(r, {0.5f, 0.5f, 5}, {0, 0, -1}, 0.0f, kInfinity, t, u, v));
