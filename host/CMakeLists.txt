@@ -5,6 +5,11 @@ add_library(zrak_core STATIC
   core/image_io.cpp
   scene/mesh.cpp
   scene/ply_check.cpp
+  scene/model.cpp
+  scene/texture.cpp
+  scene/obj_convention.cpp
+  scene/json_document.cpp
+  scene/scene_json.cpp
   accel/triangle_wald.cpp
   accel/primitive.cpp
   accel/kdtree_builder.cpp
@@ -14,7 +19,8 @@ add_library(zrak_core STATIC
   render/ray_sets.cpp
 )
 target_include_directories(zrak_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(zrak_core PUBLIC glm::glm assimp::assimp PkgConfig::OIIO Threads::Threads)
+target_link_libraries(zrak_core PUBLIC glm::glm assimp::assimp PkgConfig::OIIO Threads::Threads
+  nlohmann_json::nlohmann_json)
 
 # zrak_embree: Embree 3 as a reference, only for tests and benchmarks.
 if(embree_FOUND)

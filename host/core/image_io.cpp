@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 #include "host/core/check.h"
@@ -98,20 +99,19 @@ void write_image(const std::string& path, int width, int height, const std::vect
   commit_temporary(tmp, path);
 }
 
-std::vector<float> read_image(const std::string& path, int& width, int& height) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw InputError(path, "cannot open image: no such file");
+namespace {
 
-  auto in = OIIO::ImageInput::open(path);
-  if (!in) throw InputError(path, "cannot open image: " + oiio_error(""));
-  const OIIO::ImageSpec& spec = in->spec();
+// The pixels of an opened image as linear float RGB; `label` names it in errors.
+std::vector<float> read_rgb(OIIO::ImageInput& in, const std::string& label, int& width,
+                            int& height) {
+  const OIIO::ImageSpec& spec = in.spec();
   const int nc = spec.nchannels;
   if (spec.width <= 0 || spec.height <= 0 || nc <= 0)
-    throw InputError(path, "image has no pixels");
+    throw InputError(label, "image has no pixels");
 
   std::vector<float> all(size_t(spec.width) * size_t(spec.height) * size_t(nc));
-  if (!in->read_image(0, 0, 0, nc, OIIO::TypeDesc::FLOAT, all.data()))
-    throw InputError(path, "cannot read image: " + oiio_error(in->geterror()));
+  if (!in.read_image(0, 0, 0, nc, OIIO::TypeDesc::FLOAT, all.data()))
+    throw InputError(label, "cannot read image: " + oiio_error(in.geterror()));
 
   // Integer pixels (8/16-bit PNG, JPEG, …) are sRGB-encoded unless the file says it is linear;
   // float formats (EXR, HDR) are linear already.
@@ -129,6 +129,28 @@ std::vector<float> read_image(const std::string& path, int& width, int& height) 
   width = spec.width;
   height = spec.height;
   return rgb;
+}
+
+}  // namespace
+
+std::vector<float> read_image(const std::string& path, int& width, int& height) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw InputError(path, "cannot open image: no such file");
+
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) throw InputError(path, "cannot open image: " + oiio_error(""));
+  return read_rgb(*in, path, width, height);
+}
+
+std::vector<float> read_image_from_memory(const std::string& name, const void* data, size_t size,
+                                          const std::string& format_hint, int& width, int& height) {
+  // OIIO picks the reader by the name's extension (and tries the others when that one fails).
+  OIIO::Filesystem::IOMemReader memory(const_cast<void*>(data), size);
+  const std::string as_file =
+      "embedded." + (format_hint.empty() ? std::string("png") : lower(format_hint));
+  auto in = OIIO::ImageInput::open(as_file, nullptr, &memory);
+  if (!in) throw InputError(name, "cannot decode embedded image: " + oiio_error(""));
+  return read_rgb(*in, name, width, height);
 }
 
 }  // namespace zrak

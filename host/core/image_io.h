@@ -1,6 +1,7 @@
 // Image files through OpenImageIO.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -14,5 +15,10 @@ void write_image(const std::string& path, int width, int height, const std::vect
 // Reads any image OpenImageIO reads as float RGB (sRGB files are decoded to linear).
 // Throws zrak::InputError naming the file.
 std::vector<float> read_image(const std::string& path, int& width, int& height);
+
+// The same for an encoded image held in memory (a PNG or JPEG embedded in a model file):
+// `name` labels its errors, `format_hint` is its extension when known ("png", "jpg").
+std::vector<float> read_image_from_memory(const std::string& name, const void* data, size_t size,
+                                          const std::string& format_hint, int& width, int& height);
 
 }  // namespace zrak

@@ -1,4 +1,5 @@
 #include "host/scene/mesh.h"
+#include "host/scene/assimp_import.h"
 #include "host/scene/ply_check.h"
 
 #include <algorithm>
@@ -10,9 +11,7 @@
 #include <fstream>
 #include <sstream>
 
-#include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
-#include <assimp/scene.h>
 
 #include "host/core/check.h"
 #include "host/core/file_io.h"
@@ -115,39 +114,66 @@ size_t repair_normals(Mesh& mesh) {
   return bad.size();
 }
 
-Mesh load_with_assimp(const std::string& path) {
+}  // namespace
+
+namespace assimp_import {
+
+File read(const std::string& path, bool pretransform) {
+  require_readable_file(path);
+  // Assimp rejects an empty file as "too small" (OBJ) or unknown; it simply has no triangles.
+  if (file_is_empty(path)) throw InputError(path, "contains no triangles (the file is empty)");
+  if (lower_extension(path) == ".ply") check_ply_structure(path);
+
   // Not aiProcess_FindInvalidData: it would quietly drop NaN/inf that validate_mesh must report.
   // Not aiProcess_ValidateDataStructure: on a file with no geometry or only points it fails with
   // Assimp-internal messages; validate_mesh checks what we rely on (indices, finiteness).
   // Not aiProcess_FindDegenerates or aiProcess_ImproveCacheLocality: they drop or reorder
   // triangles, and ids should follow the file as far as Assimp allows (PreTransformVertices
   // may still reorder whole parts, grouping them by material).
-  constexpr unsigned kFlags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                              aiProcess_GenSmoothNormals | aiProcess_PreTransformVertices |
-                              aiProcess_SortByPType;
-  Assimp::Importer importer;
-  const aiScene* scene = importer.ReadFile(path, kFlags);
-  if (scene == nullptr) throw InputError(path, std::string("cannot load: ") + importer.GetErrorString());
+  unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+                   aiProcess_GenSmoothNormals | aiProcess_SortByPType;
+  if (pretransform) flags |= aiProcess_PreTransformVertices;
+  File file;
+  file.importer = std::make_unique<Assimp::Importer>();
+  file.scene = file.importer->ReadFile(path, flags);
+  if (file.scene == nullptr)
+    throw InputError(path, std::string("cannot load: ") + file.importer->GetErrorString());
+  return file;
+}
 
+std::vector<Part> all_parts(const aiScene& scene) {
+  std::vector<Part> parts(scene.mNumMeshes);
+  for (unsigned m = 0; m < scene.mNumMeshes; ++m) parts[m].mesh = m;
+  return parts;
+}
+
+Mesh merge_parts(const std::string& path, const aiScene& scene, const std::vector<Part>& parts,
+                 std::vector<uint32_t>* triangle_material) {
   // Which parts carry UVs decides whether the merged mesh has any.
   bool any_uvs = false;
-  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
-    const aiMesh* am = scene->mMeshes[m];
+  for (const Part& part : parts) {
+    const aiMesh* am = scene.mMeshes[part.mesh];
     if ((am->mPrimitiveTypes & aiPrimitiveType_TRIANGLE) && am->HasTextureCoords(0)) any_uvs = true;
   }
 
   // Concatenate the triangle parts; SortByPType has split points and lines into parts of their own.
   Mesh mesh;
   mesh.source = path;
-  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
-    const aiMesh* am = scene->mMeshes[m];
+  for (const Part& part : parts) {
+    const aiMesh* am = scene.mMeshes[part.mesh];
     if (!(am->mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
+    // Normals go through the inverse transpose, so a non-uniform scale keeps them normal. The
+    // identity is skipped so that a file's values arrive unchanged (1·x + 0 turns -0 into +0).
+    const bool identity = part.transform.IsIdentity();
+    aiMatrix3x3 normal_from_part(part.transform);
+    normal_from_part.Inverse().Transpose();
     const size_t base = mesh.positions.size();
     for (unsigned v = 0; v < am->mNumVertices; ++v) {
-      const aiVector3D& p = am->mVertices[v];
+      const aiVector3D p = identity ? am->mVertices[v] : part.transform * am->mVertices[v];
       mesh.positions.emplace_back(p.x, p.y, p.z);
       // GenSmoothNormals gives every triangle part normals; (0,0,0) would be repaired anyway.
-      const aiVector3D n = am->HasNormals() ? am->mNormals[v] : aiVector3D(0.0f);
+      aiVector3D n(0.0f);
+      if (am->HasNormals()) n = identity ? am->mNormals[v] : normal_from_part * am->mNormals[v];
       mesh.normals.emplace_back(n.x, n.y, n.z);
       if (any_uvs) {
         const aiVector3D uv = am->HasTextureCoords(0) ? am->mTextureCoords[0][v] : aiVector3D(0.0f);
@@ -159,13 +185,20 @@ Mesh load_with_assimp(const std::string& path) {
       if (face.mNumIndices != 3) continue;
       const auto b = static_cast<unsigned>(base);
       mesh.triangles.emplace_back(b + face.mIndices[0], b + face.mIndices[1], b + face.mIndices[2]);
+      if (triangle_material) triangle_material->push_back(am->mMaterialIndex);
     }
   }
   if (mesh.triangles.empty()) throw InputError(path, "contains no triangles");
   return mesh;
 }
 
-}  // namespace
+void require_hittable(const Mesh& mesh) {
+  if (mesh.degenerate_count == mesh.triangle_count())
+    throw InputError(label(mesh), "all " + std::to_string(mesh.triangle_count()) +
+                                      " triangles are degenerate (zero area): nothing can be hit");
+}
+
+}  // namespace assimp_import
 
 Bounds3 Mesh::bounds() const {
   // Over the triangles' vertices, not all positions: an unused vertex is not geometry.
@@ -232,16 +265,11 @@ Mesh load_mesh(const std::string& path) {
   if (lower_extension(path) == ".tri") {
     mesh = load_tri(path);
   } else {
-    require_readable_file(path);
-    // Assimp rejects an empty file as "too small" (OBJ) or unknown; it simply has no triangles.
-    if (file_is_empty(path)) throw InputError(path, "contains no triangles (the file is empty)");
-    if (lower_extension(path) == ".ply") check_ply_structure(path);
-    mesh = load_with_assimp(path);
+    const assimp_import::File file = assimp_import::read(path, /*pretransform=*/true);
+    mesh = assimp_import::merge_parts(path, *file.scene, assimp_import::all_parts(*file.scene));
     validate_mesh(mesh);
   }
-  if (mesh.degenerate_count == mesh.triangle_count())
-    throw InputError(path, "all " + std::to_string(mesh.triangle_count()) +
-                               " triangles are degenerate (zero area): nothing can be hit");
+  assimp_import::require_hittable(mesh);
   return mesh;
 }
 

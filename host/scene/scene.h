@@ -1,0 +1,132 @@
+// What a scene is on the host: camera, lights, materials (DESIGN §5), textures, meshes,
+// spheres and render settings. Loaders fill it (scene_json.h, obj_convention.h, model.h);
+// the renderer flattens it for the device (host/device/flatten.h).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "host/core/math.h"
+#include "host/scene/mesh.h"
+
+namespace zrak {
+
+// --- Textures ------------------------------------------------------------------------------
+
+enum class TextureWrap { kRepeat, kClamp, kMirror };
+
+// A bitmap in linear float, rows top to bottom; 1 channel (greyscale) or 3 (RGB).
+struct Texture {
+  std::string path;
+  int width = 0, height = 0, channels = 0;
+  std::vector<float> texels;  // width * height * channels
+  TextureWrap wrap = TextureWrap::kRepeat;
+};
+
+// --- Materials -----------------------------------------------------------------------------
+
+// One material parameter: `constant`, times the texture sampled at uv · uv_scale + uv_offset
+// when there is one (as OBJ's Kd × map_Kd). RGB parameters use all of `constant`; scalar
+// ones its x (a greyscale texture scales it; an RGB texture's mean does).
+struct MaterialParam {
+  Vec3 constant{0.0f};
+  int texture = -1;  // index into Scene::textures; -1: none
+  Vec2 uv_scale{1.0f}, uv_offset{0.0f};
+
+  static MaterialParam value(float v) { return {Vec3(v), -1, Vec2(1.0f), Vec2(0.0f)}; }
+  static MaterialParam rgb(const Vec3& c) { return {c, -1, Vec2(1.0f), Vec2(0.0f)}; }
+};
+
+// DESIGN §5's Phong/Whitted material. Defaults: a matte light grey.
+struct Material {
+  std::string name;
+  MaterialParam color = MaterialParam::rgb(Vec3(0.8f));  // C, RGB
+  MaterialParam kd = MaterialParam::value(1.0f);         // diffuse coefficient
+  MaterialParam ks = MaterialParam::value(0.0f);         // specular coefficient
+  MaterialParam shininess = MaterialParam::value(32.0f); // Phong exponent n
+  MaterialParam kr = MaterialParam::value(0.0f);         // mirror/glossy reflection weight
+  MaterialParam gloss = MaterialParam::value(0.0f);      // glossy cone half-angle, radians (0 = mirror)
+  MaterialParam kt = MaterialParam::value(0.0f);         // transmission weight
+  MaterialParam ior = MaterialParam::value(1.0f);        // index of refraction η (> 0)
+  MaterialParam absorption = MaterialParam::rgb(Vec3(0.0f));  // σ per unit length, RGB
+};
+
+// --- Geometry ------------------------------------------------------------------------------
+
+// A triangle mesh placed in the world. Triangles keep object space; world_from_object
+// places them (the renderer bakes it, or instances it once moving content exists).
+struct MeshObject {
+  std::string name;   // from the scene file or the model's part name
+  std::string group;  // named group it belongs to ("" for none)
+  Mesh mesh;
+  glm::mat4 world_from_object{1.0f};
+  std::vector<uint32_t> triangle_material;  // per triangle: index into Scene::materials
+};
+
+struct Sphere {
+  std::string name, group;
+  Vec3 center{0.0f};
+  float radius = 1.0f;  // > 0
+  uint32_t material = 0;
+};
+
+// A sub-scene's box from the thesis's OBJ convention (`…BBox` objects); used by moving content.
+struct SubSceneBox {
+  std::string name;
+  Bounds3 bounds;
+};
+
+// --- Lights and camera ---------------------------------------------------------------------
+
+enum class LightType { kPoint, kRectangle, kSphere, kDisk };
+
+struct Light {
+  std::string name;
+  LightType type = LightType::kPoint;
+  Vec3 color{1.0f};        // emitted RGB (intensity for a point light)
+  Vec3 position{0.0f};     // point; centre of the rectangle, sphere or disk
+  Vec3 edge_u{0.0f}, edge_v{0.0f};  // rectangle: full edge vectors from one corner to the next
+  Vec3 normal{0.0f, -1.0f, 0.0f};   // disk: the side it lights
+  float radius = 0.0f;     // sphere, disk
+  int samples = 1;         // shadow rays per shading point: 1 for a point light; 0 for an
+                           // area light means RenderSettings::area_light_samples
+};
+
+struct Camera {
+  Vec3 position{0.0f, 0.0f, 5.0f};
+  Vec3 forward{0.0f, 0.0f, -1.0f};  // unit
+  Vec3 up{0.0f, 1.0f, 0.0f};        // unit, orthogonal to forward
+  float fov_y_degrees = 45.0f;      // vertical field of view
+};
+
+struct RenderSettings {
+  int width = 640, height = 480;
+  int samples_per_pixel = 1;
+  int max_depth = 5;             // reflection/refraction bounces
+  int area_light_samples = 16;   // default shadow rays per area light (a light may override)
+  int glossy_samples = 8;        // rays in a glossy cone
+  int tile_size = 64;            // 8 … 1024
+  float min_weight = 1e-3f;      // a ray whose weight falls below this stops
+  Vec3 ambient{0.05f};
+  Vec3 background{0.0f};
+  uint32_t seed = 0;
+};
+
+struct Scene {
+  std::string source;  // the file it came from
+  Camera camera;
+  RenderSettings settings;
+  std::vector<Light> lights;
+  std::vector<Material> materials;  // materials[0] is the default material
+  std::vector<Texture> textures;
+  std::vector<MeshObject> meshes;
+  std::vector<Sphere> spheres;
+  std::vector<SubSceneBox> sub_scene_boxes;
+
+  Scene() { materials.push_back(Material{"default"}); }
+};
+
+}  // namespace zrak

@@ -1,0 +1,157 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <string>
+
+#include "host/core/image_io.h"
+#include "host/scene/texture.h"
+#include "tests/support/input_error.h"
+#include "tests/support/temp_dir.h"
+
+namespace {
+
+// A texture built in code: `texels` rows top to bottom.
+zrak::Texture make(int w, int h, int channels, std::vector<float> texels,
+                   zrak::TextureWrap wrap = zrak::TextureWrap::kRepeat) {
+  zrak::Texture t;
+  t.path = "<test>";
+  t.width = w;
+  t.height = h;
+  t.channels = channels;
+  t.texels = std::move(texels);
+  t.wrap = wrap;
+  return t;
+}
+
+float grey_at(const zrak::Texture& t, float u, float v) {
+  const zrak::Vec3 c = zrak::sample_bilinear(t, {u, v});
+  CHECK(c.x == c.y);
+  CHECK(c.y == c.z);
+  return c.x;
+}
+
+// The sRGB decoding curve (IEC 61966-2-1), written out here on its own.
+double srgb_to_linear(double c) { return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4); }
+double linear_to_srgb(double c) { return c <= 0.0031308 ? 12.92 * c : 1.055 * std::pow(c, 1 / 2.4) - 0.055; }
+
+}  // namespace
+
+TEST_CASE("Bilinear: a 2x2 texture at texel centres and midpoints, v = 0 at the bottom row", "[scene]") {
+  // Rows top to bottom: top (a=1, b=2), bottom (c=4, d=8).
+  const zrak::Texture t = make(2, 2, 1, {1, 2, 4, 8}, zrak::TextureWrap::kClamp);
+  // Texel centres at (i + 0.5) / 2: 0.25 and 0.75; v = 0.25 is the bottom row.
+  CHECK(grey_at(t, 0.25f, 0.25f) == 4.0f);
+  CHECK(grey_at(t, 0.75f, 0.25f) == 8.0f);
+  CHECK(grey_at(t, 0.25f, 0.75f) == 1.0f);
+  CHECK(grey_at(t, 0.75f, 0.75f) == 2.0f);
+  // Midpoints between centres: means of 2, and of all 4 at the middle.
+  CHECK(grey_at(t, 0.5f, 0.25f) == Approx(6.0f));
+  CHECK(grey_at(t, 0.5f, 0.75f) == Approx(1.5f));
+  CHECK(grey_at(t, 0.25f, 0.5f) == Approx(2.5f));
+  CHECK(grey_at(t, 0.5f, 0.5f) == Approx(3.75f));
+  // A quarter of the way from the bottom-left centre to the right one: 4 + 0.25 · (8 - 4).
+  CHECK(grey_at(t, 0.375f, 0.25f) == Approx(5.0f));
+}
+
+TEST_CASE("Bilinear: repeat, clamp and mirror at u = -0.25 and u = 1.25", "[scene]") {
+  // One row of 4 texels 1, 2, 4, 8; centres at u = 0.125, 0.375, 0.625, 0.875.
+  // u = -0.25 is x = -1.5 texels: halfway between texels -2 and -1; u = 1.25 between 4 and 5.
+  const std::vector<float> row = {1, 2, 4, 8};
+  const float v = 0.5f;
+  SECTION("repeat: -2, -1 are texels 2, 3; 4, 5 are 0, 1") {
+    const zrak::Texture t = make(4, 1, 1, row, zrak::TextureWrap::kRepeat);
+    CHECK(grey_at(t, -0.25f, v) == Approx(6.0f));
+    CHECK(grey_at(t, 1.25f, v) == Approx(1.5f));
+    CHECK(grey_at(t, 0.0f, v) == Approx(4.5f));  // the seam: halfway between texels 3 and 0
+  }
+  SECTION("clamp: the edge texels") {
+    const zrak::Texture t = make(4, 1, 1, row, zrak::TextureWrap::kClamp);
+    CHECK(grey_at(t, -0.25f, v) == 1.0f);
+    CHECK(grey_at(t, 1.25f, v) == 8.0f);
+    CHECK(grey_at(t, 0.0f, v) == 1.0f);
+  }
+  SECTION("mirror: -2, -1 are texels 1, 0; 4, 5 are 3, 2") {
+    const zrak::Texture t = make(4, 1, 1, row, zrak::TextureWrap::kMirror);
+    CHECK(grey_at(t, -0.25f, v) == Approx(1.5f));
+    CHECK(grey_at(t, 1.25f, v) == Approx(6.0f));
+    CHECK(grey_at(t, 0.0f, v) == 1.0f);
+  }
+  SECTION("far outside, repeat and mirror are periodic") {
+    const zrak::Texture r = make(4, 1, 1, row, zrak::TextureWrap::kRepeat);
+    CHECK(grey_at(r, 100.375f, v) == Approx(2.0f));
+    CHECK(grey_at(r, -99.625f, v) == Approx(2.0f));
+    const zrak::Texture m = make(4, 1, 1, row, zrak::TextureWrap::kMirror);
+    CHECK(grey_at(m, 100.375f, v) == Approx(2.0f));  // period 2
+    CHECK(grey_at(m, 101.375f, v) == Approx(4.0f));  // mirrored: 1 - 0.375 = 0.625
+  }
+}
+
+TEST_CASE("Bilinear: RGB interpolates per channel; greyscale fills all three", "[scene]") {
+  // 2x1 RGB: red, then blue.
+  const zrak::Texture rgb = make(2, 1, 3, {1, 0, 0, 0, 0, 1}, zrak::TextureWrap::kClamp);
+  const zrak::Vec3 mid = zrak::sample_bilinear(rgb, {0.5f, 0.5f});
+  CHECK(mid.x == Approx(0.5f));
+  CHECK(mid.y == 0.0f);
+  CHECK(mid.z == Approx(0.5f));
+  const zrak::Texture grey = make(2, 1, 1, {0.2f, 0.6f}, zrak::TextureWrap::kClamp);
+  CHECK(grey_at(grey, 0.5f, 0.5f) == Approx(0.4f));
+}
+
+TEST_CASE("load_texture: an sRGB PNG becomes linear, rows top to bottom, grey is the mean", "[scene]") {
+  zrak::test::TempDir dir;
+  // 1x2: top row (0.5, 0.2, 0.05), bottom row (0, 0, 1). Written as 8-bit sRGB.
+  zrak::write_image(dir.file("t.png"), 1, 2, {0.5f, 0.2f, 0.05f, 0.0f, 0.0f, 1.0f});
+  // Expected: the 8-bit code the writer must store, decoded again.
+  auto stored = [](double linear) { return srgb_to_linear(std::round(255 * linear_to_srgb(linear)) / 255); };
+
+  const zrak::Texture t = zrak::load_texture(dir.file("t.png"), 3, zrak::TextureWrap::kClamp);
+  REQUIRE(t.width == 1);
+  REQUIRE(t.height == 2);
+  REQUIRE(t.channels == 3);
+  CHECK(t.texels[0] == Approx(stored(0.5)).margin(1e-6));
+  CHECK(t.texels[1] == Approx(stored(0.2)).margin(1e-6));
+  CHECK(t.texels[2] == Approx(stored(0.05)).margin(1e-6));
+  CHECK(t.texels[0] == Approx(0.5).margin(0.005));  // linear, not the sRGB code 188/255
+  // v = 0.25 is the bottom row: blue.
+  const zrak::Vec3 bottom = zrak::sample_bilinear(t, {0.5f, 0.25f});
+  CHECK(bottom.z == Approx(1.0f));
+  CHECK(bottom.x == 0.0f);
+
+  const zrak::Texture g = zrak::load_texture(dir.file("t.png"), 1);
+  REQUIRE(g.channels == 1);
+  REQUIRE(g.texels.size() == 2);
+  CHECK(g.texels[0] == Approx((stored(0.5) + stored(0.2) + stored(0.05)) / 3).margin(1e-6));
+  CHECK(g.texels[1] == Approx(1.0 / 3).margin(1e-6));
+}
+
+TEST_CASE("load_texture: an EXR keeps its float values", "[scene]") {
+  zrak::test::TempDir dir;
+  zrak::write_image(dir.file("t.exr"), 1, 1, {2.5f, 0.125f, 7.0f});
+  const zrak::Texture t = zrak::load_texture(dir.file("t.exr"), 3);
+  CHECK(t.texels == std::vector<float>{2.5f, 0.125f, 7.0f});
+}
+
+TEST_CASE("load_texture: missing and corrupt files are InputErrors naming them", "[scene]") {
+  zrak::test::TempDir dir;
+  std::string msg = zrak::test::input_error([&] { zrak::load_texture(dir.file("none.png"), 3); });
+  CHECK_THAT(msg, Catch::Contains(dir.file("none.png")));
+  std::ofstream(dir.file("bad.png"), std::ios::binary) << "\x89PNG not really";
+  msg = zrak::test::input_error([&] { zrak::load_texture(dir.file("bad.png"), 1); });
+  CHECK_THAT(msg, Catch::Contains(dir.file("bad.png")));
+}
+
+TEST_CASE("add_texture: one entry per file, channel count and wrap mode", "[scene]") {
+  zrak::test::TempDir dir;
+  zrak::write_image(dir.file("t.png"), 1, 1, {1, 1, 1});
+  zrak::Scene scene;
+  const int a = zrak::add_texture(scene, dir.file("t.png"), 3);
+  CHECK(zrak::add_texture(scene, (dir.path() / "." / "t.png").string(), 3) == a);
+  const int grey = zrak::add_texture(scene, dir.file("t.png"), 1);
+  const int clamped = zrak::add_texture(scene, dir.file("t.png"), 3, zrak::TextureWrap::kClamp);
+  CHECK(grey != a);
+  CHECK(clamped != a);
+  CHECK(clamped != grey);
+  CHECK(scene.textures.size() == 3);
+  CHECK(scene.textures[size_t(clamped)].wrap == zrak::TextureWrap::kClamp);
+}
