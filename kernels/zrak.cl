@@ -17,8 +17,10 @@
 #include "lib/intersect_sphere.cl"
 #include "lib/kdtree_traverse.cl"
 #include "lib/kdtree_traverse_packet.cl"
+#include "lib/texture.cl"
 
 #include "stages/intersect_closest.cl"
 #include "stages/intersect_any.cl"
 
 #include "tests/probe_layout.cl"
+#include "tests/sample_textures.cl"

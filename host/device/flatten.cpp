@@ -1,6 +1,9 @@
 #include "host/device/flatten.h"
 
 #include "host/accel/primitive.h"
+#include "host/core/check.h"
+
+#include <limits>
 
 namespace zrak {
 
@@ -21,6 +24,24 @@ std::vector<DevPrimitive> flatten_leaf_primitives(const std::vector<DevPrimitive
     out[i].b.w = ZK_AS_FLOAT(id);
   }
   return out;
+}
+
+DevTextureSet flatten_textures(const std::vector<Texture>& textures) {
+  DevTextureSet set;
+  for (const Texture& t : textures) {
+    ZK_ASSERT(t.texels.size() == size_t(t.width) * size_t(t.height) * size_t(t.channels), "texture size");
+    if (set.texels.size() + t.texels.size() > std::numeric_limits<zk_u32>::max())
+      throw Error("textures hold more than 2^32 floats (" + t.path + "): too many for one texel buffer");
+    DevTexture d{};
+    d.offset = static_cast<zk_u32>(set.texels.size());
+    d.width = static_cast<zk_u32>(t.width);
+    d.height = static_cast<zk_u32>(t.height);
+    d.channels = static_cast<zk_u32>(t.channels);
+    d.wrap = t.wrap == TextureWrap::kRepeat ? ZK_WRAP_REPEAT : t.wrap == TextureWrap::kClamp ? ZK_WRAP_CLAMP : ZK_WRAP_MIRROR;
+    set.descriptors.push_back(d);
+    set.texels.insert(set.texels.end(), t.texels.begin(), t.texels.end());
+  }
+  return set;
 }
 
 DevKdInfo flatten_kd_info(const KdTree& tree) {

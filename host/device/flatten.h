@@ -6,6 +6,7 @@
 
 #include "host/accel/kdtree.h"
 #include "host/scene/mesh.h"
+#include "host/scene/scene.h"
 #include "kernels/shared/zrak_shared.h"
 
 namespace zrak {
@@ -19,5 +20,12 @@ std::vector<DevPrimitive> flatten_primitives(const Mesh& mesh, const std::vector
 std::vector<DevPrimitive> flatten_leaf_primitives(const std::vector<DevPrimitive>& by_id, const KdTree& tree);
 
 DevKdInfo flatten_kd_info(const KdTree& tree);
+
+// Every texture in one float buffer, with a descriptor each (same order as `textures`).
+struct DevTextureSet {
+  std::vector<DevTexture> descriptors;
+  std::vector<float> texels;
+};
+DevTextureSet flatten_textures(const std::vector<Texture>& textures);
 
 }  // namespace zrak

@@ -121,6 +121,26 @@ typedef struct DevHit {
   zk_f32 v;  /* offset 12: barycentric weight of vertex 2 */
 } DevHit;    /* total: 16 bytes */
 
+/* ---------------------------------------------------------------------------------------
+ * A texture in the one texel buffer (linear float, rows top to bottom, `channels` floats a
+ * texel). Sampled in code, bilinear, by kernels/lib/texture.cl (host reference:
+ * host/scene/texture.cpp, sample_bilinear): no OpenCL images, so PoCL and GPUs agree.
+ * ------------------------------------------------------------------------------------- */
+#define ZK_WRAP_REPEAT 0u
+#define ZK_WRAP_CLAMP 1u
+#define ZK_WRAP_MIRROR 2u
+
+typedef struct DevTexture {
+  zk_u32 offset;   /* offset  0: index of the first float in the texel buffer */
+  zk_u32 width;    /* offset  4 */
+  zk_u32 height;   /* offset  8 */
+  zk_u32 channels; /* offset 12: 1 (greyscale) or 3 (RGB) */
+  zk_u32 wrap;     /* offset 16: ZK_WRAP_* */
+  zk_u32 pad0;     /* offset 20 */
+  zk_u32 pad1;     /* offset 24 */
+  zk_u32 pad2;     /* offset 28 */
+} DevTexture;      /* total: 32 bytes */
+
 /* Bounds of a tree, passed to the traversal kernels. */
 typedef struct DevKdInfo {
   zk_f4 bounds_min; /* offset  0: xyz, w = pad */
@@ -149,6 +169,15 @@ typedef struct DevKdInfo {
   F(DevHit, id, 4)                  \
   F(DevHit, u, 8)                   \
   F(DevHit, v, 12)                  \
+  S(DevTexture, 32, 4)               \
+  F(DevTexture, offset, 0)           \
+  F(DevTexture, width, 4)            \
+  F(DevTexture, height, 8)           \
+  F(DevTexture, channels, 12)        \
+  F(DevTexture, wrap, 16)            \
+  F(DevTexture, pad0, 20)            \
+  F(DevTexture, pad1, 24)            \
+  F(DevTexture, pad2, 28)            \
   S(DevKdInfo, 32, 16)              \
   F(DevKdInfo, bounds_min, 0)       \
   F(DevKdInfo, bounds_max, 16)
