@@ -10,6 +10,7 @@ add_library(zrak_core STATIC
   scene/obj_convention.cpp
   scene/json_document.cpp
   scene/scene_json.cpp
+  scene/scene_geometry.cpp
   accel/triangle_wald.cpp
   accel/primitive.cpp
   accel/kdtree_builder.cpp

@@ -1,0 +1,66 @@
+#include "host/scene/scene_geometry.h"
+
+#include <cmath>
+#include <limits>
+
+#include "host/core/check.h"
+
+namespace zrak {
+
+SceneGeometry bake_scene_geometry(const Scene& scene) {
+  SceneGeometry g;
+  g.mesh.source = scene.source;
+  size_t triangles = 0;
+  for (const MeshObject& o : scene.meshes) triangles += o.mesh.triangle_count();
+  if (triangles + scene.spheres.size() >= std::numeric_limits<uint32_t>::max())
+    throw Error(scene.source + ": " + std::to_string(triangles + scene.spheres.size()) +
+                " primitives: more than 32-bit ids can number");
+  const bool any_uvs = [&] {
+    for (const MeshObject& o : scene.meshes)
+      if (!o.mesh.uvs.empty()) return true;
+    return false;
+  }();
+
+  for (size_t oi = 0; oi < scene.meshes.size(); ++oi) {
+    const MeshObject& o = scene.meshes[oi];
+    const glm::mat4& m = o.world_from_object;
+    const glm::mat3 linear(m);
+    const float det = glm::determinant(linear);
+    if (!(std::fabs(det) > 0.0f) || !std::isfinite(det))
+      throw Error(scene.source + ": object '" + o.name + "': its transform is singular (determinant " +
+                  std::to_string(det) + ")");
+    const glm::mat3 normal_from_object = glm::transpose(glm::inverse(linear));
+    ZK_ASSERT(o.triangle_material.empty() || o.triangle_material.size() == o.mesh.triangle_count(),
+              "one material per triangle");
+
+    const uint32_t base = static_cast<uint32_t>(g.mesh.positions.size());
+    for (size_t v = 0; v < o.mesh.positions.size(); ++v) {
+      g.mesh.positions.push_back(Vec3(m * Vec4(o.mesh.positions[v], 1.0f)));
+      if (!o.mesh.normals.empty()) {
+        const Vec3 n = normal_from_object * o.mesh.normals[v];
+        g.mesh.normals.push_back(glm::dot(n, n) > 0.0f ? glm::normalize(n) : n);
+      } else {
+        g.mesh.normals.push_back(Vec3(0.0f));  // none: the renderer falls back to the face normal
+      }
+      if (any_uvs) g.mesh.uvs.push_back(o.mesh.uvs.empty() ? Vec2(0.0f) : o.mesh.uvs[v]);
+    }
+    for (size_t t = 0; t < o.mesh.triangle_count(); ++t) {
+      glm::uvec3 tri = o.mesh.triangles[t] + glm::uvec3(base);
+      if (det < 0.0f) std::swap(tri[1], tri[2]);  // a mirror would turn the winding over
+      g.mesh.triangles.push_back(tri);
+      g.material.push_back(o.triangle_material.empty() ? 0u : o.triangle_material[t]);
+      g.object.push_back(static_cast<uint32_t>(oi));
+    }
+    g.mesh.degenerate_count += o.mesh.degenerate_count;
+  }
+
+  for (size_t si = 0; si < scene.spheres.size(); ++si) {
+    const Sphere& s = scene.spheres[si];
+    g.spheres.push_back({s.center, s.radius});
+    g.material.push_back(s.material);
+    g.object.push_back(static_cast<uint32_t>(scene.meshes.size() + si));
+  }
+  return g;
+}
+
+}  // namespace zrak

@@ -1,0 +1,30 @@
+// A scene's geometry as the kd-tree sees it: every mesh object in world space in one mesh,
+// the spheres, and per primitive its material — triangles first, then spheres, the ids
+// build_kdtree(mesh, spheres) gives them. Until moving content (sub-scenes with their own
+// trees, placed by instances) exists, mesh objects are baked with their world_from_object.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "host/accel/primitive.h"
+#include "host/scene/scene.h"
+
+namespace zrak {
+
+struct SceneGeometry {
+  Mesh mesh;                       // positions and normals in world space, UVs as they were
+  std::vector<Sphere3> spheres;    // in world space
+  std::vector<uint32_t> material;  // per primitive id: index into Scene::materials
+  std::vector<uint32_t> object;    // per primitive id: the MeshObject's index, or for a
+                                   // sphere Scene::meshes.size() + its index in Scene::spheres
+
+  size_t primitive_count() const { return mesh.triangle_count() + spheres.size(); }
+};
+
+// Positions by world_from_object, normals by its inverse transpose (renormalised); a mirroring
+// transform (negative determinant) keeps triangles facing the same way by swapping two
+// vertices. Throws Error when a transform is singular or the ids would not fit 32 bits.
+SceneGeometry bake_scene_geometry(const Scene& scene);
+
+}  // namespace zrak
