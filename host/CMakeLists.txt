@@ -11,6 +11,7 @@ add_library(zrak_core STATIC
   scene/json_document.cpp
   scene/scene_json.cpp
   scene/scene_geometry.cpp
+  scene/material.cpp
   accel/triangle_wald.cpp
   accel/primitive.cpp
   accel/kdtree_builder.cpp

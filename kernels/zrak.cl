@@ -18,9 +18,11 @@
 #include "lib/kdtree_traverse.cl"
 #include "lib/kdtree_traverse_packet.cl"
 #include "lib/texture.cl"
+#include "lib/material.cl"
 
 #include "stages/intersect_closest.cl"
 #include "stages/intersect_any.cl"
 
 #include "tests/probe_layout.cl"
 #include "tests/sample_textures.cl"
+#include "tests/evaluate_materials.cl"

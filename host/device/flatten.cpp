@@ -44,6 +44,26 @@ DevTextureSet flatten_textures(const std::vector<Texture>& textures) {
   return set;
 }
 
+namespace {
+DevMaterialParam flatten_param(const MaterialParam& p) {
+  DevMaterialParam d{};
+  d.value = {p.constant.x, p.constant.y, p.constant.z, 0.0f};
+  d.uv = {p.uv_scale.x, p.uv_scale.y, p.uv_offset.x, p.uv_offset.y};
+  d.texture = p.texture < 0 ? ZK_NO_TEXTURE : static_cast<zk_u32>(p.texture);
+  return d;
+}
+}  // namespace
+
+std::vector<DevMaterial> flatten_materials(const std::vector<Material>& materials) {
+  std::vector<DevMaterial> out;
+  out.reserve(materials.size());
+  for (const Material& m : materials)
+    out.push_back({flatten_param(m.color), flatten_param(m.kd), flatten_param(m.ks), flatten_param(m.shininess),
+                   flatten_param(m.kr), flatten_param(m.gloss), flatten_param(m.kt), flatten_param(m.ior),
+                   flatten_param(m.absorption)});
+  return out;
+}
+
 DevKdInfo flatten_kd_info(const KdTree& tree) {
   DevKdInfo info{};
   info.bounds_min = {tree.bounds.min.x, tree.bounds.min.y, tree.bounds.min.z, 0.0f};

@@ -28,4 +28,7 @@ struct DevTextureSet {
 };
 DevTextureSet flatten_textures(const std::vector<Texture>& textures);
 
+// One DevMaterial per material, same order; texture indices as in Scene::textures.
+std::vector<DevMaterial> flatten_materials(const std::vector<Material>& materials);
+
 }  // namespace zrak

@@ -141,6 +141,34 @@ typedef struct DevTexture {
   zk_u32 pad2;     /* offset 28 */
 } DevTexture;      /* total: 32 bytes */
 
+/* ---------------------------------------------------------------------------------------
+ * A material parameter (DESIGN §5): constant × texture(uv · scale + offset), the texture
+ * optional. RGB parameters use value.xyz; scalar ones value.x (an RGB texture's mean
+ * scales it). Evaluated by kernels/lib/material.cl; host reference host/scene/material.cpp.
+ * ------------------------------------------------------------------------------------- */
+#define ZK_NO_TEXTURE 0xFFFFFFFFu
+
+typedef struct DevMaterialParam {
+  zk_f4 value;    /* offset  0: the constant: rgb (scalar in x), w = pad. ("constant" is an OpenCL keyword) */
+  zk_f4 uv;       /* offset 16: scale u, scale v, offset u, offset v */
+  zk_u32 texture; /* offset 32: index into the DevTexture array, or ZK_NO_TEXTURE */
+  zk_u32 pad0;    /* offset 36 */
+  zk_u32 pad1;    /* offset 40 */
+  zk_u32 pad2;    /* offset 44 */
+} DevMaterialParam; /* total: 48 bytes */
+
+typedef struct DevMaterial {
+  DevMaterialParam color;      /* offset   0: C, RGB */
+  DevMaterialParam kd;         /* offset  48 */
+  DevMaterialParam ks;         /* offset  96 */
+  DevMaterialParam shininess;  /* offset 144 */
+  DevMaterialParam kr;         /* offset 192 */
+  DevMaterialParam gloss;      /* offset 240: cone half-angle, radians */
+  DevMaterialParam kt;         /* offset 288 */
+  DevMaterialParam ior;        /* offset 336 */
+  DevMaterialParam absorption; /* offset 384: σ, RGB */
+} DevMaterial;                 /* total: 432 bytes */
+
 /* Bounds of a tree, passed to the traversal kernels. */
 typedef struct DevKdInfo {
   zk_f4 bounds_min; /* offset  0: xyz, w = pad */
@@ -178,6 +206,23 @@ typedef struct DevKdInfo {
   F(DevTexture, pad0, 20)            \
   F(DevTexture, pad1, 24)            \
   F(DevTexture, pad2, 28)            \
+  S(DevMaterialParam, 48, 16)        \
+  F(DevMaterialParam, value, 0)      \
+  F(DevMaterialParam, uv, 16)        \
+  F(DevMaterialParam, texture, 32)   \
+  F(DevMaterialParam, pad0, 36)      \
+  F(DevMaterialParam, pad1, 40)      \
+  F(DevMaterialParam, pad2, 44)      \
+  S(DevMaterial, 432, 16)            \
+  F(DevMaterial, color, 0)           \
+  F(DevMaterial, kd, 48)             \
+  F(DevMaterial, ks, 96)             \
+  F(DevMaterial, shininess, 144)     \
+  F(DevMaterial, kr, 192)            \
+  F(DevMaterial, gloss, 240)         \
+  F(DevMaterial, kt, 288)            \
+  F(DevMaterial, ior, 336)           \
+  F(DevMaterial, absorption, 384)    \
   S(DevKdInfo, 32, 16)              \
   F(DevKdInfo, bounds_min, 0)       \
   F(DevKdInfo, bounds_max, 16)

@@ -1,0 +1,21 @@
+/* Material parameters at a hit (DESIGN §5): constant × texture(uv · scale + offset), operation
+ * for operation the host reference host/scene/material.cpp. */
+inline float3 zk_material_sample(DevMaterialParam p, __global const DevTexture* textures,
+                                 __global const float* texels, float2 uv) {
+  const float2 st = (float2)(uv.x * p.uv.x + p.uv.z, uv.y * p.uv.y + p.uv.w);
+  return zk_sample_bilinear(texels, textures[p.texture], st);
+}
+
+inline float3 zk_material_rgb(DevMaterialParam p, __global const DevTexture* textures,
+                              __global const float* texels, float2 uv) {
+  if (p.texture == ZK_NO_TEXTURE) return p.value.xyz;
+  return p.value.xyz * zk_material_sample(p, textures, texels, uv);
+}
+
+/* A greyscale texture samples as (g, g, g): the mean is g itself. */
+inline float zk_material_scalar(DevMaterialParam p, __global const DevTexture* textures,
+                                __global const float* texels, float2 uv) {
+  if (p.texture == ZK_NO_TEXTURE) return p.value.x;
+  const float3 t = zk_material_sample(p, textures, texels, uv);
+  return p.value.x * ((t.x + t.y + t.z) / 3.0f);
+}
