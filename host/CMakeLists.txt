@@ -10,6 +10,8 @@ add_library(zrak_core STATIC
   scene/obj_convention.cpp
   scene/json_document.cpp
   scene/scene_json.cpp
+  scene/scene.cpp
+  scene/scene_file.cpp
   scene/scene_geometry.cpp
   scene/material.cpp
   accel/triangle_wald.cpp
@@ -38,6 +40,7 @@ add_library(zrak_cl STATIC
   cl/program.cpp
   cl/kernel_source.cpp
   render/ray_tracer.cpp
+  render/preview.cpp
   ${ZRAK_EMBEDDED_KERNELS_CPP}
 )
 target_link_libraries(zrak_cl PUBLIC zrak_core OpenCL::OpenCL)

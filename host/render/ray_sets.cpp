@@ -23,20 +23,21 @@ float hash_to_unit(uint32_t a, uint32_t b) {
   return static_cast<float>(pcg_hash(a ^ pcg_hash(b)) >> 8) * (1.0f / 16777216.0f);
 }
 
-PinholeCamera frame_bounds(const Bounds3& bounds, int width, int height) {
-  const float fov_y = glm::radians(45.0f);
-  const float radius = std::max(half_diagonal(bounds), 1e-6f);
-  const float distance = radius / std::sin(0.5f * fov_y);
+PinholeCamera pinhole_from(const Camera& camera, int width, int height) {
   PinholeCamera c;
   c.width = width;
   c.height = height;
-  c.forward = glm::normalize(Vec3(0.0f, -0.25f, -1.0f));
-  c.eye = bounds.center() - distance * c.forward;
-  const float tan_half = std::tan(0.5f * fov_y);
+  c.eye = camera.position;
+  c.forward = glm::normalize(camera.forward);
+  const float tan_half = std::tan(0.5f * glm::radians(camera.fov_y_degrees));
   const float aspect = static_cast<float>(width) / static_cast<float>(height);
-  c.right = glm::normalize(glm::cross(c.forward, Vec3(0, 1, 0))) * tan_half * aspect;
+  c.right = glm::normalize(glm::cross(c.forward, camera.up)) * tan_half * aspect;
   c.up = glm::normalize(glm::cross(c.right, c.forward)) * tan_half;
   return c;
+}
+
+PinholeCamera frame_bounds(const Bounds3& bounds, int width, int height) {
+  return pinhole_from(camera_framing(bounds, Vec3(0.0f, -0.25f, -1.0f)), width, height);
 }
 
 std::vector<DevRay> primary_rays(const PinholeCamera& c, std::vector<uint32_t>* pixels) {

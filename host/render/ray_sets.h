@@ -8,6 +8,7 @@
 
 #include "host/core/math.h"
 #include "host/scene/mesh.h"
+#include "host/scene/scene.h"
 #include "kernels/shared/zrak_shared.h"
 
 namespace zrak {
@@ -17,8 +18,11 @@ struct PinholeCamera {
   int width = 0, height = 0;
 };
 
+// A scene camera's image plane for an image of width × height.
+PinholeCamera pinhole_from(const Camera& camera, int width, int height);
+
 // Looks at the bounds' centre from the front (+z, a little above), 45° vertical field of
-// view, far enough back that the bounding sphere fits.
+// view, far enough back that the bounding sphere fits (camera_framing).
 PinholeCamera frame_bounds(const Bounds3& bounds, int width, int height);
 
 // One ray through each pixel centre; tmin 0, tmax infinity. Rays come in 4×4 pixel tiles

@@ -316,13 +316,7 @@ Scene load_obj_convention(const std::string& path) {
 
   // Default camera framing the drawn objects
   const Bounds3 frame = drawn_bounds.empty() ? all_bounds : drawn_bounds;
-  if (!frame.empty()) {
-    const float r = std::max(0.5f * glm::length(frame.extent()), 1e-6f);
-    const float half_fov = 0.5f * glm::radians(scene.camera.fov_y_degrees);
-    scene.camera.forward = Vec3(0.0f, 0.0f, -1.0f);
-    scene.camera.up = Vec3(0.0f, 1.0f, 0.0f);
-    scene.camera.position = frame.center() + Vec3(0.0f, 0.0f, r / std::sin(half_fov));
-  }
+  if (!frame.empty()) scene.camera = camera_framing(frame, Vec3(0.0f, 0.0f, -1.0f), scene.camera.fov_y_degrees);
   return scene;
 }
 

@@ -102,6 +102,11 @@ struct Camera {
   float fov_y_degrees = 45.0f;      // vertical field of view
 };
 
+// A camera looking along `forward` at the centre of `bounds`, far enough back that their
+// bounding sphere fills the vertical field of view.
+Camera camera_framing(const Bounds3& bounds, const Vec3& forward = Vec3(0.0f, 0.0f, -1.0f),
+                      float fov_y_degrees = 45.0f);
+
 struct RenderSettings {
   int width = 640, height = 480;
   int samples_per_pixel = 1;

@@ -70,3 +70,10 @@ zrak_cli_failure("render: output in a missing directory" "no/such/dir/x\\.png: c
   ${ZRAK_BIN} render ${BAD}/one_triangle.obj -o ${BAD}/no/such/dir/x.png --size 8)
 zrak_cli_failure("render: output is a directory" "is a directory; give a file name"
   ${ZRAK_BIN} render ${BAD}/one_triangle.obj -o ${BAD} --size 8)
+
+# A whole JSON scene through the CLI (its pixels are checked in tests/cl/preview_test.cpp).
+add_test(NAME "cli: render a JSON scene" COMMAND ${ZRAK_BIN} render ${PROJECT_SOURCE_DIR}/scenes/cornell_spheres.json
+  -o ${CMAKE_CURRENT_BINARY_DIR}/cornell_spheres.png --size 64x64)
+set_tests_properties("cli: render a JSON scene" PROPERTIES
+  ENVIRONMENT "ZRAK_CACHE_DIR=${CMAKE_BINARY_DIR}/test-kernel-cache"
+  PASS_REGULAR_EXPRESSION "2 spheres, 64x64")

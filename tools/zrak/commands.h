@@ -13,7 +13,7 @@ int run_trace(const TraceOptions& o);
 
 struct RenderOptions {
   std::string input, out, device;
-  int width = 1024, height = 1024;
+  int width = 0, height = 0;  // 0: the scene's settings
 };
 int run_render(const RenderOptions& o);
 

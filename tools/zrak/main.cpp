@@ -38,11 +38,11 @@ int main(int argc, char** argv) {
   app.add_subcommand("devices", "List every OpenCL platform and device");
 
   zrak::cli::RenderOptions render;
-  std::string render_size = "1024x1024";
-  CLI::App* render_cmd = app.add_subcommand("render", "Ray-cast a model (N·V shading) into an image");
-  render_cmd->add_option("input", render.input, "Model file (OBJ, PLY, 3DS, glTF, … or .tri)")->required();
+  std::string render_size;
+  CLI::App* render_cmd = app.add_subcommand("render", "Ray-cast a scene (colour × N·V for now) into an image");
+  render_cmd->add_option("input", render.input, "Scene (.json, an OBJ in the thesis's convention) or any model file")->required();
   render_cmd->add_option("-o,--out", render.out, "Output image (.png, .exr, …)")->required();
-  render_cmd->add_option("--size", render_size, "Image size WxH (or N for NxN)");
+  render_cmd->add_option("--size", render_size, "Image size WxH (or N for NxN); default: the scene's settings");
   render_cmd->add_option("--device", render.device, "Device index or name substring (default: ZRAK_DEVICE, then the first GPU)");
 
   zrak::cli::TraceOptions trace;
@@ -66,7 +66,7 @@ int main(int argc, char** argv) {
   try {
     if (app.got_subcommand("devices")) return zrak::cli::run_devices();
     if (render_cmd->parsed()) {
-      if (!parse_size(render_size, render.width, render.height)) {
+      if (!render_size.empty() && !parse_size(render_size, render.width, render.height)) {
         std::cerr << "zrak render: --size '" << render_size << "' is not WxH with sides 1.." << kMaxImageSide
                   << " (e.g. 1024x768)\n";
         return 2;

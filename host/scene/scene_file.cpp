@@ -1,0 +1,26 @@
+#include "host/scene/scene_file.h"
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+
+#include "host/scene/model.h"
+#include "host/scene/obj_convention.h"
+#include "host/scene/scene_json.h"
+
+namespace zrak {
+
+Scene load_scene(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (ext == ".json") return load_scene_json(path);
+  if (ext == ".obj" && uses_obj_convention(path)) return load_obj_convention(path);
+
+  Scene scene;
+  scene.source = path;
+  scene.meshes.push_back(load_model(path, scene));
+  scene.camera = camera_framing(scene.meshes.back().mesh.bounds(), Vec3(0.0f, -0.25f, -1.0f));
+  return scene;
+}
+
+}  // namespace zrak
