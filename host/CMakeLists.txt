@@ -41,6 +41,7 @@ add_library(zrak_cl STATIC
   cl/kernel_source.cpp
   render/ray_tracer.cpp
   render/preview.cpp
+  render/renderer.cpp
   ${ZRAK_EMBEDDED_KERNELS_CPP}
 )
 target_link_libraries(zrak_cl PUBLIC zrak_core OpenCL::OpenCL)

@@ -19,9 +19,15 @@
 #include "lib/kdtree_traverse_packet.cl"
 #include "lib/texture.cl"
 #include "lib/material.cl"
+#include "lib/rng.cl"
+#include "lib/accumulate.cl"
 
 #include "stages/intersect_closest.cl"
 #include "stages/intersect_any.cl"
+#include "stages/generate_camera_rays.cl"
+#include "stages/shade_surface.cl"
+#include "stages/accumulate.cl"
+#include "stages/resolve.cl"
 
 #include "tests/probe_layout.cl"
 #include "tests/sample_textures.cl"

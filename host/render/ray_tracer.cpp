@@ -55,6 +55,17 @@ double RayTracer::run(const Kernel& kernel) const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+void RayTracer::enqueue_closest(const ClBuffer<DevRay>& rays, zk_u32 count, ClBuffer<DevHit>& hits, cl_event* done) {
+  closest_kernel_.set_args(rays, hits, count, nodes_, leaf_primitives_, info_);
+  closest_kernel_.run(cl_, (count + packet_width_ - 1) / packet_width_, packet_width_ > 1 ? 8 : 64, done);
+}
+
+void RayTracer::enqueue_occluded(const ClBuffer<DevRay>& rays, zk_u32 count, ClBuffer<zk_u32>& occluded,
+                                 cl_event* done) {
+  any_kernel_.set_args(rays, occluded, count, nodes_, leaf_primitives_, info_);
+  any_kernel_.run(cl_, (count + packet_width_ - 1) / packet_width_, packet_width_ > 1 ? 8 : 64, done);
+}
+
 std::vector<DevHit> RayTracer::download_hits() { return hits_.download(cl_); }
 std::vector<zk_u32> RayTracer::download_occluded() { return occluded_.download(cl_); }
 

@@ -40,6 +40,11 @@ class RayTracer {
   std::vector<DevHit> download_hits();
   std::vector<zk_u32> download_occluded();
 
+  // The same kernels on buffers the caller owns (the renderer's queues): enqueued, not
+  // waited for; `done` (optional) receives the kernel's event.
+  void enqueue_closest(const ClBuffer<DevRay>& rays, zk_u32 count, ClBuffer<DevHit>& hits, cl_event* done);
+  void enqueue_occluded(const ClBuffer<DevRay>& rays, zk_u32 count, ClBuffer<zk_u32>& occluded, cl_event* done);
+
  private:
   ClContext& cl_;
   int packet_width_;

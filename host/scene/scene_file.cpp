@@ -19,7 +19,13 @@ Scene load_scene(const std::string& path) {
   Scene scene;
   scene.source = path;
   scene.meshes.push_back(load_model(path, scene));
-  scene.camera = camera_framing(scene.meshes.back().mesh.bounds(), Vec3(0.0f, -0.25f, -1.0f));
+  const Bounds3 bounds = scene.meshes.back().mesh.bounds();
+  scene.camera = camera_framing(bounds, Vec3(0.0f, -0.25f, -1.0f));
+  // A white point light above and in front (the benchmark's light), so a model is lit.
+  Light light;
+  light.name = "default";
+  light.position = bounds.center() + Vec3(0.3f, 1.5f, 0.2f) * (0.5f * glm::length(bounds.extent()));
+  scene.lights.push_back(light);
   return scene;
 }
 

@@ -176,6 +176,55 @@ typedef struct DevKdInfo {
 } DevKdInfo;        /* total: 32 bytes */
 
 /* ---------------------------------------------------------------------------------------
+ * The renderer's records (kernels/stages/, host/render/renderer.h).
+ * ------------------------------------------------------------------------------------- */
+#define ZK_LIGHT_POINT 0u
+#define ZK_LIGHT_RECTANGLE 1u
+
+typedef struct DevLight {
+  zk_f4 position; /* offset  0: point, or the rectangle's centre; w = kind (ZK_LIGHT_*, uint bits) */
+  zk_f4 color;    /* offset 16: emitted RGB (E of DESIGN §5); w = samples (uint bits) */
+  zk_f4 edge_u;   /* offset 32: rectangle edge vectors (full length); w = pad */
+  zk_f4 edge_v;   /* offset 48 */
+} DevLight;       /* total: 64 bytes */
+
+/* Everything a frame's stages share, passed by value. */
+typedef struct DevFrame {
+  zk_f4 eye;          /* offset   0: camera position; w = pad */
+  zk_f4 forward;      /* offset  16: unit view direction */
+  zk_f4 right;        /* offset  32: scaled to the image plane's half width at distance 1 */
+  zk_f4 up;           /* offset  48: scaled to its half height */
+  zk_f4 ambient;      /* offset  64: RGB */
+  zk_f4 background;   /* offset  80: RGB */
+  zk_u32 width;       /* offset  96: image size in pixels */
+  zk_u32 height;      /* offset 100 */
+  zk_u32 spp;         /* offset 104: samples per pixel */
+  zk_u32 seed;        /* offset 108 */
+  zk_u32 light_count; /* offset 112 */
+  zk_u32 area_samples;     /* offset 116: for lights whose own count is 0 */
+  zk_u32 triangle_count;   /* offset 120: primitive ids below this are triangles, the rest spheres */
+  zk_f32 ray_epsilon;      /* offset 124: offset of secondary rays off a surface, world units */
+} DevFrame;                /* total: 128 bytes */
+
+/* A camera (later: reflected, refracted) ray's state beside its DevRay in the path queue. */
+typedef struct DevPathState {
+  zk_f4 weight;      /* offset  0: RGB throughput; w = pad */
+  zk_u32 pixel;      /* offset 16: y * width + x */
+  zk_u32 sample;     /* offset 20 */
+  zk_u32 depth;      /* offset 24: 0 for camera rays */
+  zk_u32 address;    /* offset 28: ray-tree address (hash of the branches taken), for random numbers */
+} DevPathState;      /* total: 32 bytes */
+
+/* What an unoccluded shadow ray adds to its pixel; beside its DevRay in the shadow queue. */
+typedef struct DevShadowInfo {
+  zk_f4 contribution; /* offset 0: RGB; w = pixel (uint bits) */
+} DevShadowInfo;      /* total: 16 bytes */
+
+/* Pixel sums: fixed point, ZK_FIXED_ONE per unit, added with 64-bit integer atomics so that
+ * the sum is the same whatever order rays ran in (DESIGN §4). */
+#define ZK_FIXED_ONE 16777216.0f
+
+/* ---------------------------------------------------------------------------------------
  * The layout contract as data: ZK_LAYOUT(S, F) lists every struct above with its size and
  * alignment, and every field with its offset. The host turns it into static_asserts
  * (host/device/layout_check.cpp); the probe_layout kernel writes what the device compiler
@@ -225,6 +274,34 @@ typedef struct DevKdInfo {
   F(DevMaterial, absorption, 384)    \
   S(DevKdInfo, 32, 16)              \
   F(DevKdInfo, bounds_min, 0)       \
-  F(DevKdInfo, bounds_max, 16)
+  F(DevKdInfo, bounds_max, 16)      \
+  S(DevLight, 64, 16)               \
+  F(DevLight, position, 0)          \
+  F(DevLight, color, 16)            \
+  F(DevLight, edge_u, 32)           \
+  F(DevLight, edge_v, 48)           \
+  S(DevFrame, 128, 16)              \
+  F(DevFrame, eye, 0)               \
+  F(DevFrame, forward, 16)          \
+  F(DevFrame, right, 32)            \
+  F(DevFrame, up, 48)               \
+  F(DevFrame, ambient, 64)          \
+  F(DevFrame, background, 80)       \
+  F(DevFrame, width, 96)            \
+  F(DevFrame, height, 100)          \
+  F(DevFrame, spp, 104)             \
+  F(DevFrame, seed, 108)            \
+  F(DevFrame, light_count, 112)     \
+  F(DevFrame, area_samples, 116)    \
+  F(DevFrame, triangle_count, 120)  \
+  F(DevFrame, ray_epsilon, 124)     \
+  S(DevPathState, 32, 16)           \
+  F(DevPathState, weight, 0)        \
+  F(DevPathState, pixel, 16)        \
+  F(DevPathState, sample, 20)       \
+  F(DevPathState, depth, 24)        \
+  F(DevPathState, address, 28)      \
+  S(DevShadowInfo, 16, 16)          \
+  F(DevShadowInfo, contribution, 0)
 
 #endif /* ZRAK_SHARED_H */

@@ -14,6 +14,10 @@ int run_trace(const TraceOptions& o);
 struct RenderOptions {
   std::string input, out, device;
   int width = 0, height = 0;  // 0: the scene's settings
+  // Negative: the scene's settings.
+  int spp = -1, area_samples = -1, tile = -1;
+  long long seed = -1;
+  bool preview = false;  // colour × |N·V| only (host/render/preview.h)
 };
 int run_render(const RenderOptions& o);
 

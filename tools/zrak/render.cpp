@@ -1,5 +1,5 @@
-// `zrak render`: for now the preview render (host/render/preview.h: colour × |N·V|); the
-// Whitted renderer of issue #3 replaces the shading, the rest stays.
+// `zrak render`: a scene file through the renderer (host/render/renderer.h), or the preview
+// (host/render/preview.h) with --preview; a summary of rays and per-stage times at the end.
 #include <chrono>
 #include <cstdio>
 
@@ -7,10 +7,18 @@
 #include "host/core/file_io.h"
 #include "host/core/image_io.h"
 #include "host/render/preview.h"
+#include "host/render/renderer.h"
 #include "host/scene/scene_file.h"
 #include "tools/zrak/commands.h"
 
 namespace zrak::cli {
+namespace {
+
+double ms_between(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
+
+}  // namespace
 
 int run_render(const RenderOptions& o) {
   using Clock = std::chrono::steady_clock;
@@ -19,18 +27,44 @@ int run_render(const RenderOptions& o) {
   const Scene scene = load_scene(o.input);
   const auto t1 = Clock::now();
   ClContext cl(select_device(o.device));
-  const PreviewImage image = render_preview(cl, scene, o.width, o.height);
-  const auto t2 = Clock::now();
-  write_image(o.out, image.width, image.height, image.rgb);
 
-  const double load_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
-  const double render_ms = std::chrono::duration<double, std::milli>(t2 - t1).count();
-  const size_t rays = static_cast<size_t>(image.width) * image.height;
-  std::printf("zrak render: %s, %zu triangles, %zu spheres, %dx%d → %s\n", o.input.c_str(), image.triangles,
-              image.spheres, image.width, image.height, o.out.c_str());
-  std::printf("  load %.1f ms, render %.1f ms (kd-tree %.1f ms, trace %.2f ms: %.2f Mrays/s, %zu of %zu rays hit) on %s\n",
-              load_ms, render_ms, image.tree.build_ms, image.trace_seconds * 1e3, rays / image.trace_seconds * 1e-6,
-              image.hits, rays, cl.device().name.c_str());
+  RenderSettings settings = scene.settings;
+  if (o.width > 0) settings.width = o.width, settings.height = o.height;
+  if (o.spp > 0) settings.samples_per_pixel = o.spp;
+  if (o.area_samples > 0) settings.area_light_samples = o.area_samples;
+  if (o.tile > 0) settings.tile_size = o.tile;
+  if (o.seed >= 0) settings.seed = static_cast<uint32_t>(o.seed);
+
+  if (o.preview) {
+    const PreviewImage image = render_preview(cl, scene, settings.width, settings.height);
+    write_image(o.out, image.width, image.height, image.rgb);
+    std::printf("zrak render --preview: %s → %s, %dx%d, %zu of %zu rays hit, trace %.2f ms\n", o.input.c_str(),
+                o.out.c_str(), image.width, image.height, image.hits, image.rgb.size() / 3, image.trace_seconds * 1e3);
+    return 0;
+  }
+
+  Renderer renderer(cl, scene);
+  const auto t2 = Clock::now();
+  RenderStats stats;
+  const std::vector<float> rgb = renderer.render(settings, &stats);
+  write_image(o.out, settings.width, settings.height, rgb);
+  const auto t3 = Clock::now();
+
+  const double device_ms = [&] {
+    double sum = 0;
+    for (double ms : stats.stage_ms) sum += ms;
+    return sum;
+  }();
+  const size_t rays = stats.camera_rays + stats.shadow_rays;
+  std::printf("zrak render: %s → %s, %dx%d, %d spp, on %s\n", o.input.c_str(), o.out.c_str(), settings.width,
+              settings.height, settings.samples_per_pixel, cl.device().name.c_str());
+  std::printf("  load %.1f ms, setup (kd-tree, upload) %.1f ms, frame %.1f ms in %d batch%s\n", ms_between(t0, t1),
+              ms_between(t1, t2), stats.total_ms, stats.batches, stats.batches == 1 ? "" : "es");
+  std::printf("  rays: %zu camera, %zu shadow; %.2f Mrays/s over the frame's device time (%.1f ms)\n",
+              stats.camera_rays, stats.shadow_rays, device_ms > 0 ? rays / device_ms * 1e-3 : 0.0, device_ms);
+  for (int s = 0; s < kStageCount; ++s)
+    std::printf("    %-22s %9.2f ms\n", stage_name(static_cast<Stage>(s)), stats.stage_ms[s]);
+  (void)t3;
   return 0;
 }
 

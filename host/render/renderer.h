@@ -1,0 +1,82 @@
+// The Whitted renderer's frame loop (DESIGN §1): pixels in tile order, cut into batches
+// that fit the device; per batch generate_camera_rays → intersect_closest → shade_surface →
+// intersect_any (shadow rays) → accumulate; then resolve.
+//
+//   Renderer renderer(cl, scene);                    // bakes, builds the tree, uploads
+//   RenderStats stats;
+//   std::vector<float> rgb = renderer.render(scene.settings, &stats);
+//
+// Today: direct light from point and rectangle lights with hard/soft shadows, the ambient
+// term, textured materials, anti-aliasing. Mirror, glossy and refracted rays are next (the
+// path queue and its ray-tree addresses are there for them).
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "host/accel/kdtree.h"
+#include "host/cl/buffer.h"
+#include "host/cl/context.h"
+#include "host/cl/program.h"
+#include "host/render/ray_tracer.h"
+#include "host/scene/scene.h"
+#include "host/scene/scene_geometry.h"
+#include "kernels/shared/zrak_shared.h"
+
+namespace zrak {
+
+// The stages, named as their kernels and files (kernels/stages/<name>.cl).
+enum class Stage { kGenerateCameraRays, kIntersectClosest, kShadeSurface, kIntersectAny, kAccumulate, kResolve };
+constexpr int kStageCount = 6;
+const char* stage_name(Stage s);
+
+struct RenderStats {
+  std::array<double, kStageCount> stage_ms{};  // device time per stage (profiling events)
+  size_t camera_rays = 0, shadow_rays = 0;
+  int batches = 0;
+  double total_ms = 0.0;                       // wall time of render()
+};
+
+class Renderer {
+ public:
+  Renderer(ClContext& cl, const Scene& scene);
+
+  // Linear RGB, rows top to bottom, width × height of `settings`.
+  std::vector<float> render(const RenderSettings& settings, RenderStats* stats = nullptr);
+
+  const KdBuildStats& tree_stats() const { return tree_.stats; }
+
+ private:
+  ClContext& cl_;
+  Camera camera_;
+  std::vector<DevLight> light_records_;
+  SceneGeometry geometry_;
+  KdTree tree_;
+  RayTracer tracer_;
+  float ray_epsilon_ = 0.0f;
+
+  // The scene's shading data.
+  ClBuffer<zk_f4> positions_, normals_, spheres_;
+  ClBuffer<Vec2> uvs_;
+  ClBuffer<glm::uvec4> triangles_;
+  ClBuffer<zk_u32> prim_material_;
+  ClBuffer<DevMaterial> materials_;
+  ClBuffer<DevTexture> textures_;
+  ClBuffer<float> texels_;
+  ClBuffer<DevLight> lights_;
+
+  // Per frame and per batch.
+  ClBuffer<zk_u32> pixel_order_;
+  ClBuffer<DevRay> rays_, shadow_rays_;
+  ClBuffer<DevPathState> paths_;
+  ClBuffer<DevHit> hits_;
+  ClBuffer<DevShadowInfo> shadow_info_;
+  ClBuffer<zk_u32> occluded_, shadow_count_;
+  ClBuffer<int64_t> sums_;
+  ClBuffer<zk_f4> image_;
+
+  Kernel generate_, shade_, accumulate_, resolve_;
+};
+
+}  // namespace zrak

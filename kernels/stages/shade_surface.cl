@@ -1,0 +1,102 @@
+/* shade_surface — DESIGN §5's direct light at each path ray's closest hit.
+ * Reads:  rays, hits, paths [count]; the scene's shading data (positions, normals, uvs and
+ *         vertex indices of triangles; spheres; a material per primitive), materials,
+ *         textures, lights, the frame.
+ * Writes: the ambient term (and the background for misses) straight into pixel sums; one
+ *         shadow ray per point light and S per area light into the shadow queue (an atomic
+ *         counter hands out slots), each carrying what it adds if nothing blocks it.
+ * Next stage: intersect_any on the shadow queue, then accumulate.
+ * (Mirror, glossy and refracted rays are spawned here too once the renderer has them.) */
+
+/* The light's contribution through one sample point, or 0 when it cannot light the point. */
+inline float3 zk_phong(float3 n, float3 v, float3 l, float3 e, float3 kd_c, float ks, float shininess) {
+  const float ndl = dot(n, l);
+  if (!(ndl > 0.0f)) return (float3)(0.0f);
+  const float3 r = 2.0f * ndl * n - l; /* reflect(-L, N) */
+  const float rdv = dot(r, v);
+  const float spec = rdv > 0.0f ? ks * pow(rdv, shininess) : 0.0f;
+  return e * (kd_c * ndl + (float3)(spec)); /* specular in the light's colour */
+}
+
+__kernel void shade_surface(uint count, __global const DevRay* rays, __global const DevHit* hits,
+                            __global const DevPathState* paths, DevFrame frame,
+                            __global const float4* positions, __global const float4* normals,
+                            __global const float2* uvs, __global const uint4* triangles,
+                            __global const float4* spheres, __global const uint* prim_material,
+                            __global const DevMaterial* materials, __global const DevTexture* textures,
+                            __global const float* texels, __global const DevLight* lights,
+                            __global DevRay* shadow_rays, __global DevShadowInfo* shadow_info,
+                            __global uint* shadow_count, __global long* sums) {
+  const uint i = get_global_id(0);
+  if (i >= count) return;
+  const DevHit hit = hits[i];
+  const DevPathState path = paths[i];
+  const float3 weight = path.weight.xyz;
+  if (hit.id == ZK_MISS) {
+    zk_add_to_pixel(sums, path.pixel, weight * frame.background.xyz);
+    return;
+  }
+  const DevRay ray = rays[i];
+  const float3 d = ray.dir_tmax.xyz;
+  const float3 p = ray.org_tmin.xyz + hit.t * d;
+
+  /* Geometric and shading normal, both turned to face the incoming ray; texture coordinates. */
+  float3 ng, ns;
+  float2 uv = (float2)(0.0f);
+  if (hit.id < frame.triangle_count) {
+    const uint4 tri = triangles[hit.id];
+    const float3 p0 = positions[tri.x].xyz, p1 = positions[tri.y].xyz, p2 = positions[tri.z].xyz;
+    ng = cross(p1 - p0, p2 - p0);
+    const float w0 = 1.0f - hit.u - hit.v;
+    ns = w0 * normals[tri.x].xyz + hit.u * normals[tri.y].xyz + hit.v * normals[tri.z].xyz;
+    if (!(dot(ns, ns) > 0.0f)) ns = ng;
+    uv = w0 * uvs[tri.x] + hit.u * uvs[tri.y] + hit.v * uvs[tri.z];
+  } else {
+    ng = p - spheres[hit.id - frame.triangle_count].xyz;
+    ns = ng;
+  }
+  ng = normalize(ng);
+  ns = normalize(ns);
+  if (dot(ng, d) > 0.0f) ng = -ng;
+  if (dot(ns, d) > 0.0f) ns = -ns;
+  const float3 v = -normalize(d);
+
+  const DevMaterial m = materials[prim_material[hit.id]];
+  const float3 kd_c = zk_material_scalar(m.kd, textures, texels, uv) * zk_material_rgb(m.color, textures, texels, uv);
+  const float ks = zk_material_scalar(m.ks, textures, texels, uv);
+  const float shininess = zk_material_scalar(m.shininess, textures, texels, uv);
+  zk_add_to_pixel(sums, path.pixel, weight * frame.ambient.xyz * kd_c);
+
+  /* Shadow rays leave from just above the surface, on the side the ray came from. */
+  const float3 origin = p + frame.ray_epsilon * ng;
+  for (uint l = 0; l < frame.light_count; ++l) {
+    const DevLight light = lights[l];
+    const uint kind = as_uint(light.position.w);
+    uint samples = as_uint(light.color.w);
+    if (kind == ZK_LIGHT_POINT) samples = 1u;
+    else if (samples == 0u) samples = frame.area_samples;
+    const float3 facing = cross(light.edge_u.xyz, light.edge_v.xyz); /* a rectangle lights this side */
+    for (uint s = 0; s < samples; ++s) {
+      float3 target = light.position.xyz;
+      if (kind == ZK_LIGHT_RECTANGLE) {
+        const uint purpose = ZK_RNG_LIGHT + 2u * (l * 4096u + s);
+        const float a = zk_random(frame.seed, path.pixel, path.sample, path.address, purpose);
+        const float b = zk_random(frame.seed, path.pixel, path.sample, path.address, purpose + 1u);
+        target += (a - 0.5f) * light.edge_u.xyz + (b - 0.5f) * light.edge_v.xyz;
+        if (!(dot(facing, origin - target) > 0.0f)) continue;
+      }
+      const float3 to_light = target - origin;
+      const float3 c = weight * zk_phong(ns, v, normalize(to_light), light.color.xyz, kd_c, ks, shininess) /
+                       (float)samples;
+      if (!(c.x > 0.0f || c.y > 0.0f || c.z > 0.0f)) continue;
+      const uint slot = atomic_inc(shadow_count);
+      DevRay sr;
+      sr.org_tmin = (float4)(origin, 0.0f);
+      sr.dir_tmax = (float4)(to_light, 1.0f - 1e-4f); /* up to, not onto, the light */
+      shadow_rays[slot] = sr;
+      DevShadowInfo info;
+      info.contribution = (float4)(c, as_float(path.pixel));
+      shadow_info[slot] = info;
+    }
+  }
+}

@@ -1,0 +1,220 @@
+// The renderer against DESIGN §5's formula evaluated on the host in double precision.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstring>
+
+#include "host/render/ray_sets.h"
+#include "host/render/renderer.h"
+#include "tests/support/cl_fixture.h"
+
+using namespace zrak;
+
+namespace {
+
+// The direction of the camera ray through pixel (x, y)'s centre, as generate_camera_rays makes it.
+DVec3 ray_direction(const Camera& camera, int w, int h, int x, int y) {
+  const PinholeCamera c = pinhole_from(camera, w, h);
+  const double sx = 2.0 * (x + 0.5) / w - 1.0, sy = 1.0 - 2.0 * (y + 0.5) / h;
+  return glm::normalize(DVec3(c.forward) + sx * DVec3(c.right) + sy * DVec3(c.up));
+}
+
+Vec3 pixel(const std::vector<float>& rgb, int w, int x, int y) {
+  const float* p = &rgb[3 * (static_cast<size_t>(y) * w + x)];
+  return {p[0], p[1], p[2]};
+}
+
+// DESIGN §5 without reflection or refraction: ambient·kd·C + vis·E·(kd·C·max(0, N·L) + ks·max(0, R·V)^n).
+DVec3 phong(const DVec3& n, const DVec3& v, const DVec3& l, const DVec3& e, const DVec3& kd_c, double ks, double shine) {
+  const double ndl = glm::dot(n, l);
+  if (ndl <= 0.0) return DVec3(0.0);
+  const DVec3 r = 2.0 * ndl * n - l;
+  const double rdv = glm::dot(r, v);
+  return e * (kd_c * ndl + DVec3(rdv > 0.0 ? ks * std::pow(rdv, shine) : 0.0));
+}
+
+// Nearest root of the ray o + t·d (d unit) with the sphere, or -1.
+double hit_sphere(const DVec3& o, const DVec3& d, const DVec3& c, double r) {
+  const DVec3 oc = o - c;
+  const double b = glm::dot(oc, d), disc = b * b - (glm::dot(oc, oc) - r * r);
+  if (disc < 0.0) return -1.0;
+  const double t = -b - std::sqrt(disc);
+  return t > 0.0 ? t : -b + std::sqrt(disc);
+}
+
+Material phong_material(const Vec3& color, float kd, float ks, float shininess) {
+  Material m;
+  m.color = MaterialParam::rgb(color);
+  m.kd = MaterialParam::value(kd);
+  m.ks = MaterialParam::value(ks);
+  m.shininess = MaterialParam::value(shininess);
+  return m;
+}
+
+MeshObject floor_quad(float half, uint32_t material) {
+  MeshObject q;
+  q.mesh.positions = {{-half, 0, -half}, {half, 0, -half}, {half, 0, half}, {-half, 0, half}};
+  q.mesh.triangles = {{0, 2, 1}, {0, 3, 2}};
+  q.triangle_material = {material, material};
+  return q;
+}
+
+}  // namespace
+
+TEST_CASE("renderer: a sphere under a point light is DESIGN §5's formula, pixel by pixel", "[cl]") {
+  Scene scene;
+  scene.materials.push_back(phong_material({0.8f, 0.4f, 0.2f}, 0.7f, 0.5f, 20.0f));
+  scene.spheres.push_back({"ball", "", Vec3(0.0f), 1.0f, 1});
+  Light light;
+  light.position = {2, 3, 4};
+  light.color = {1.0f, 0.9f, 0.8f};
+  scene.lights.push_back(light);
+  RenderSettings s;
+  s.width = s.height = 48;
+  s.ambient = Vec3(0.1f);
+  s.background = Vec3(0.05f, 0.1f, 0.15f);
+  const std::vector<float> rgb = Renderer(test_cl_context(), scene).render(s);
+
+  const DVec3 o(scene.camera.position), lp(light.position), e(light.color), kd_c = 0.7 * DVec3(0.8, 0.4, 0.2);
+  size_t lit = 0;
+  for (int y = 0; y < s.height; ++y)
+    for (int x = 0; x < s.width; ++x) {
+      const DVec3 d = ray_direction(scene.camera, s.width, s.height, x, y);
+      const double t = hit_sphere(o, d, DVec3(0.0), 1.0);
+      const Vec3 got = pixel(rgb, s.width, x, y);
+      CAPTURE(x, y, got.x, got.y, got.z);
+      if (t < 0.0) {
+        CHECK(got.x == Approx(0.05).margin(1e-6));
+        continue;
+      }
+      const DVec3 p = o + t * d, n = glm::normalize(p), l = glm::normalize(lp - p);
+      if (std::fabs(glm::dot(n, d)) < 0.05) continue;  // the silhouette: too close to call
+      const DVec3 expect = DVec3(0.1) * kd_c + phong(n, -d, l, e, kd_c, 0.5, 20.0);
+      CHECK(got.x == Approx(expect.x).margin(1e-3));
+      CHECK(got.y == Approx(expect.y).margin(1e-3));
+      CHECK(got.z == Approx(expect.z).margin(1e-3));
+      lit += glm::dot(n, l) > 0.0;
+    }
+  CHECK(lit > 200);
+}
+
+TEST_CASE("renderer: hard shadows are the ambient term exactly, lit points the formula", "[cl]") {
+  Scene scene;
+  scene.materials.push_back(phong_material({0.9f, 0.9f, 0.6f}, 0.8f, 0.0f, 10.0f));
+  scene.meshes.push_back(floor_quad(4.0f, 1));
+  scene.spheres.push_back({"occluder", "", Vec3(0, 1.5f, 0), 0.7f, 1});
+  Light light;
+  light.position = {0.3f, 4, 0.2f};
+  scene.lights.push_back(light);
+  scene.camera.position = {0, 6, 6};
+  scene.camera.forward = glm::normalize(Vec3(0, -6, -6));
+  scene.camera.up = glm::normalize(Vec3(0, 6, -6));
+  RenderSettings s;
+  s.width = s.height = 64;
+  s.ambient = Vec3(0.2f);
+  const std::vector<float> rgb = Renderer(test_cl_context(), scene).render(s);
+
+  const DVec3 o(scene.camera.position), lp(light.position), c(0, 1.5, 0), kd_c = 0.8 * DVec3(0.9, 0.9, 0.6);
+  size_t shadowed = 0, lit = 0;
+  for (int y = 0; y < s.height; ++y)
+    for (int x = 0; x < s.width; ++x) {
+      const DVec3 d = ray_direction(scene.camera, s.width, s.height, x, y);
+      if (hit_sphere(o, d, c, 0.75) > 0.0) continue;  // the occluder itself (and near its outline)
+      const double t = -o.y / d.y;                     // the floor y = 0
+      const DVec3 p = o + t * d;
+      if (!(t > 0.0) || std::fabs(p.x) > 3.9 || std::fabs(p.z) > 3.9) continue;
+      // Does the segment to the light pass through the occluder? Skip the penumbra-thin edge.
+      const DVec3 l = glm::normalize(lp - p);
+      const DVec3 pc = c - p;
+      const double miss = glm::length(pc - glm::dot(pc, l) * l);
+      if (std::fabs(miss - 0.7) < 0.02) continue;
+      const Vec3 got = pixel(rgb, s.width, x, y);
+      CAPTURE(x, y, miss, got.x);
+      if (miss < 0.7) {
+        ++shadowed;
+        const DVec3 ambient = 0.2 * kd_c;
+        // Exactly the ambient term, to the fixed point of the pixel sums (2^-24).
+        CHECK(std::fabs(got.x - ambient.x) <= 1e-6);
+        CHECK(std::fabs(got.z - ambient.z) <= 1e-6);
+      } else {
+        ++lit;
+        const DVec3 expect = 0.2 * kd_c + phong(DVec3(0, 1, 0), -d, l, DVec3(1.0), kd_c, 0.0, 10.0);
+        CHECK(got.x == Approx(expect.x).margin(1e-3));
+        CHECK(got.z == Approx(expect.z).margin(1e-3));
+      }
+    }
+  CHECK(shadowed > 50);
+  CHECK(lit > 500);
+}
+
+TEST_CASE("renderer: the same image bit for bit, twice and whatever the tile size", "[cl]") {
+  Scene scene;
+  scene.materials.push_back(phong_material({0.7f, 0.5f, 0.3f}, 0.9f, 0.3f, 30.0f));
+  scene.meshes.push_back(floor_quad(3.0f, 1));
+  scene.spheres.push_back({"a", "", Vec3(-0.8f, 0.8f, 0), 0.6f, 1});
+  scene.spheres.push_back({"b", "", Vec3(0.9f, 0.5f, 0.4f), 0.5f, 1});
+  Light area;
+  area.type = LightType::kRectangle;
+  area.position = {0, 3, 0};
+  area.edge_u = {1, 0, 0};
+  area.edge_v = {0, 0, 1};  // edge_u × edge_v = -y: it lights downwards
+  area.samples = 8;
+  scene.lights.push_back(area);
+  scene.camera.position = {0, 3, 5};
+  scene.camera.forward = glm::normalize(Vec3(0, -3, -5));
+  scene.camera.up = glm::normalize(glm::cross(glm::cross(scene.camera.forward, Vec3(0, 1, 0)), scene.camera.forward));
+  RenderSettings s;
+  s.width = 40;
+  s.height = 30;
+  s.samples_per_pixel = 3;
+  s.seed = 7;
+  Renderer renderer(test_cl_context(), scene);
+  s.tile_size = 8;
+  const std::vector<float> a = renderer.render(s);
+  const std::vector<float> b = renderer.render(s);
+  s.tile_size = 64;
+  const std::vector<float> c = renderer.render(s);
+  REQUIRE(a.size() == b.size());
+  CHECK(std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0);
+  CHECK(std::memcmp(a.data(), c.data(), a.size() * sizeof(float)) == 0);
+  s.seed = 8;  // and the seed does matter
+  const std::vector<float> d = renderer.render(s);
+  CHECK(std::memcmp(a.data(), d.data(), a.size() * sizeof(float)) != 0);
+}
+
+TEST_CASE("renderer: a rectangle light with nothing in the way lights the floor with every sample", "[cl]") {
+  // Without occluders, each of the S samples is unoccluded: the pixel is the mean of the
+  // formula over the S sample points. Its unoccluded fraction is exactly 1: compared with the
+  // same light's samples computed from the formula, the image differs only by the sampling.
+  Scene scene;
+  scene.materials.push_back(phong_material({1, 1, 1}, 1.0f, 0.0f, 1.0f));
+  scene.meshes.push_back(floor_quad(2.0f, 1));
+  Light area;
+  area.type = LightType::kRectangle;
+  area.position = {0, 2, 0};
+  area.edge_u = {0.01f, 0, 0};  // tiny: every sample is within 0.7 % of the centre
+  area.edge_v = {0, 0, 0.01f};
+  area.samples = 16;
+  area.color = {1.0f, 1.0f, 1.0f};
+  scene.lights.push_back(area);
+  scene.camera.position = {0, 5, 0.001f};
+  scene.camera.forward = {0, -1, 0};
+  scene.camera.up = {0, 0, -1};
+  RenderSettings s;
+  s.width = s.height = 32;
+  s.ambient = Vec3(0.0f);
+  const std::vector<float> rgb = Renderer(test_cl_context(), scene).render(s);
+  const DVec3 o(scene.camera.position);
+  size_t checked = 0;
+  for (int y = 0; y < s.height; ++y)
+    for (int x = 0; x < s.width; ++x) {
+      const DVec3 d = ray_direction(scene.camera, s.width, s.height, x, y);
+      const DVec3 p = o + (-o.y / d.y) * d;
+      if (std::fabs(p.x) > 1.9 || std::fabs(p.z) > 1.9) continue;
+      const double expect = glm::dot(DVec3(0, 1, 0), glm::normalize(DVec3(0, 2, 0) - p));  // E · N·L
+      CAPTURE(x, y);
+      CHECK(pixel(rgb, s.width, x, y).x == Approx(expect).margin(2e-3));
+      ++checked;
+    }
+  CHECK(checked > 500);
+}
