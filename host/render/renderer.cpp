@@ -123,31 +123,28 @@ std::vector<float> Renderer::render(const RenderSettings& settings, RenderStats*
   frame.triangle_count = static_cast<zk_u32>(geometry_.mesh.triangle_count());
   frame.ray_epsilon = ray_epsilon_;
 
-  // Shadow rays a camera ray may spawn: one per point light, its samples per area light.
+  frame.max_depth = static_cast<zk_u32>(std::max(0, settings.max_depth));
+  frame.glossy_samples = static_cast<zk_u32>(std::max(1, settings.glossy_samples));
+  frame.min_weight = settings.min_weight;
+
+  // Shadow rays a path ray may spawn: one per point light, its samples per area light.
   size_t shadows_per_ray = 0;
   for (const DevLight& l : light_records_) {
     const zk_u32 own = ZK_AS_U32(l.color.w);
     shadows_per_ray += ZK_AS_U32(l.position.w) == ZK_LIGHT_POINT ? 1 : (own > 0 ? own : frame.area_samples);
   }
-  // A batch's queues stay within a quarter of the device's memory and its allocation limit.
+  // Camera rays per batch: their queues (and the first bounce's) within a quarter of the
+  // device's memory and its allocation limit. Deeper queues grow to what the rays need.
   const size_t budget = std::min<size_t>(cl_.device().global_mem_bytes / 4, cl_.device().max_alloc_bytes);
-  const size_t bytes_per_ray = sizeof(DevRay) + sizeof(DevPathState) + sizeof(DevHit) +
+  const size_t path_bytes = sizeof(DevRay) + sizeof(DevPathState);
+  const size_t bytes_per_ray = 2 * path_bytes + sizeof(DevHit) +
                                shadows_per_ray * (sizeof(DevRay) + sizeof(DevShadowInfo) + sizeof(zk_u32));
-  size_t batch = std::min(kMaxBatchRays, budget / bytes_per_ray);
+  const size_t first_children = frame.max_depth > 0 ? frame.glossy_samples + 1 : 0;
+  size_t batch = std::min(kMaxBatchRays, budget / (bytes_per_ray + first_children * path_bytes));
   batch = std::max(spp, batch / spp * spp);  // whole pixels
-  if (batch * bytes_per_ray > budget)
-    throw Error(std::to_string(spp) + " samples per pixel with " + std::to_string(shadows_per_ray) +
-                " shadow rays each do not fit the device's memory (" + cl_.device().name + ")");
 
   pixel_order_.upload(cl_, tile_order(width, height, settings.tile_size));
-  rays_.reserve(cl_, batch);
-  paths_.reserve(cl_, batch);
-  hits_.reserve(cl_, batch);
-  const size_t shadow_capacity = std::max<size_t>(1, batch * shadows_per_ray);
-  shadow_rays_.reserve(cl_, shadow_capacity);
-  shadow_info_.reserve(cl_, shadow_capacity);
-  occluded_.reserve(cl_, shadow_capacity);
-  shadow_count_.reserve(cl_, 1);
+  counters_.reserve(cl_, 2);
   sums_.reserve(cl_, 3 * pixels);
   image_.reserve(cl_, pixels);
   const int64_t zero64 = 0;
@@ -163,27 +160,49 @@ std::vector<float> Renderer::render(const RenderSettings& settings, RenderStats*
   const size_t total = pixels * spp;
   for (size_t first = 0; first < total; first += batch) {
     const zk_u32 n = static_cast<zk_u32>(std::min(batch, total - first));
-    generate_.set_args(pixel_order_, static_cast<zk_u32>(first / spp), n, frame, rays_, paths_);
+    int cur = 0;
+    rays_[cur].reserve(cl_, n);
+    paths_[cur].reserve(cl_, n);
+    generate_.set_args(pixel_order_, static_cast<zk_u32>(first / spp), n, frame, rays_[cur], paths_[cur]);
     generate_.run(cl_, n, 64, timed(Stage::kGenerateCameraRays));
-    tracer_.enqueue_closest(rays_, n, hits_, timed(Stage::kIntersectClosest));
-
-    const zk_u32 zero = 0;
-    ZK_CL_CHECK(clEnqueueFillBuffer(cl_.queue(), shadow_count_.mem(), &zero, sizeof zero, 0, sizeof zero, 0, nullptr,
-                                    nullptr));
-    shade_.set_args(n, rays_, hits_, paths_, frame, positions_, normals_, uvs_, triangles_, spheres_, prim_material_,
-                    materials_, textures_, texels_, lights_, shadow_rays_, shadow_info_, shadow_count_, sums_);
-    shade_.run(cl_, n, 64, timed(Stage::kShadeSurface));
-    zk_u32 shadows = 0;
-    ZK_CL_CHECK(clEnqueueReadBuffer(cl_.queue(), shadow_count_.mem(), CL_TRUE, 0, sizeof shadows, &shadows, 0, nullptr,
-                                    nullptr));
-    ZK_ASSERT(shadows <= shadow_capacity, "the shadow queue overflowed");
-    if (shadows > 0) {
-      tracer_.enqueue_occluded(shadow_rays_, shadows, occluded_, timed(Stage::kIntersectAny));
-      accumulate_.set_args(shadows, shadow_info_, occluded_, sums_);
-      accumulate_.run(cl_, shadows, 64, timed(Stage::kAccumulate));
-    }
     stats.camera_rays += n;
-    stats.shadow_rays += shadows;
+
+    // Depth by depth: trace this queue, shade it (filling the shadow queue and the next).
+    zk_u32 count = n;
+    for (zk_u32 depth = 0; count > 0; ++depth) {
+      const int next = 1 - cur;
+      const size_t children = depth < frame.max_depth ? (depth == 0 ? first_children : 2) : 0;
+      hits_.reserve(cl_, count);
+      rays_[next].reserve(cl_, std::max<size_t>(1, count * children));
+      paths_[next].reserve(cl_, std::max<size_t>(1, count * children));
+      const size_t shadow_capacity = std::max<size_t>(1, count * shadows_per_ray);
+      shadow_rays_.reserve(cl_, shadow_capacity);
+      shadow_info_.reserve(cl_, shadow_capacity);
+      occluded_.reserve(cl_, shadow_capacity);
+
+      tracer_.enqueue_closest(rays_[cur], count, hits_, timed(Stage::kIntersectClosest));
+      const zk_u32 zeros[2] = {0, 0};
+      ZK_CL_CHECK(clEnqueueWriteBuffer(cl_.queue(), counters_.mem(), CL_FALSE, 0, sizeof zeros, zeros, 0, nullptr,
+                                       nullptr));
+      shade_.set_args(count, rays_[cur], hits_, paths_[cur], frame, positions_, normals_, uvs_, triangles_, spheres_,
+                      prim_material_, materials_, textures_, texels_, lights_, shadow_rays_, shadow_info_, sums_,
+                      rays_[next], paths_[next], counters_);
+      shade_.run(cl_, count, 64, timed(Stage::kShadeSurface));
+      zk_u32 counts[2] = {0, 0};
+      ZK_CL_CHECK(clEnqueueReadBuffer(cl_.queue(), counters_.mem(), CL_TRUE, 0, sizeof counts, counts, 0, nullptr,
+                                      nullptr));
+      ZK_ASSERT(counts[0] <= shadow_capacity && counts[1] <= count * children, "a ray queue overflowed");
+      if (counts[0] > 0) {
+        tracer_.enqueue_occluded(shadow_rays_, counts[0], occluded_, timed(Stage::kIntersectAny));
+        accumulate_.set_args(counts[0], shadow_info_, occluded_, sums_);
+        accumulate_.run(cl_, counts[0], 64, timed(Stage::kAccumulate));
+      }
+      stats.shadow_rays += counts[0];
+      if (depth > 0) stats.secondary_rays += count;
+      stats.max_depth_reached = std::max(stats.max_depth_reached, static_cast<int>(depth));
+      count = counts[1];
+      cur = next;
+    }
     ++stats.batches;
   }
   resolve_.set_args(static_cast<zk_u32>(pixels), sums_, frame, image_);

@@ -6,9 +6,10 @@
 //   RenderStats stats;
 //   std::vector<float> rgb = renderer.render(scene.settings, &stats);
 //
-// Today: direct light from point and rectangle lights with hard/soft shadows, the ambient
-// term, textured materials, anti-aliasing. Mirror, glossy and refracted rays are next (the
-// path queue and its ray-tree addresses are there for them).
+// Direct light from point and rectangle lights with hard/soft shadows, the ambient term,
+// textured materials, anti-aliasing; mirror, glossy (at the camera ray's hit) and refracted
+// rays with absorption, to the maximum depth: each depth's rays are one path queue, traced
+// and shaded in turn. Sphere and disk lights are not rendered yet.
 #pragma once
 
 #include <array>
@@ -33,7 +34,8 @@ const char* stage_name(Stage s);
 
 struct RenderStats {
   std::array<double, kStageCount> stage_ms{};  // device time per stage (profiling events)
-  size_t camera_rays = 0, shadow_rays = 0;
+  size_t camera_rays = 0, secondary_rays = 0, shadow_rays = 0;
+  int max_depth_reached = 0;
   int batches = 0;
   double total_ms = 0.0;                       // wall time of render()
 };
@@ -68,11 +70,11 @@ class Renderer {
 
   // Per frame and per batch.
   ClBuffer<zk_u32> pixel_order_;
-  ClBuffer<DevRay> rays_, shadow_rays_;
-  ClBuffer<DevPathState> paths_;
+  ClBuffer<DevRay> rays_[2], shadow_rays_;  // path queues: this depth's and the next
+  ClBuffer<DevPathState> paths_[2];
   ClBuffer<DevHit> hits_;
   ClBuffer<DevShadowInfo> shadow_info_;
-  ClBuffer<zk_u32> occluded_, shadow_count_;
+  ClBuffer<zk_u32> occluded_, counters_;  // counters_: shadow rays, next-depth rays
   ClBuffer<int64_t> sums_;
   ClBuffer<zk_f4> image_;
 

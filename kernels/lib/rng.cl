@@ -17,3 +17,7 @@ inline float zk_random(uint seed, uint pixel, uint sample, uint address, uint pu
 #define ZK_RNG_JITTER_X 0u
 #define ZK_RNG_JITTER_Y 1u
 #define ZK_RNG_LIGHT 16u /* + 2 · (light · 4096 + sample) for u, + 1 for v */
+#define ZK_RNG_GLOSSY 0x40000000u /* + 2 · ray for u, + 1 for v */
+
+/* The address of a child in the ray tree: reflection 1, refraction 2, glossy ray g: 3 + g. */
+inline uint zk_child_address(uint address, uint branch) { return zk_pcg(address * 31u + branch); }

@@ -204,16 +204,21 @@ typedef struct DevFrame {
   zk_u32 area_samples;     /* offset 116: for lights whose own count is 0 */
   zk_u32 triangle_count;   /* offset 120: primitive ids below this are triangles, the rest spheres */
   zk_f32 ray_epsilon;      /* offset 124: offset of secondary rays off a surface, world units */
-} DevFrame;                /* total: 128 bytes */
+  zk_u32 max_depth;        /* offset 128: reflections/refractions after the camera ray */
+  zk_u32 glossy_samples;   /* offset 132: rays in a glossy cone (at the camera ray's hit; deeper: 1) */
+  zk_f32 min_weight;       /* offset 136: a ray whose weight falls below this is not traced */
+  zk_u32 pad0;             /* offset 140 */
+} DevFrame;                /* total: 144 bytes */
 
 /* A camera (later: reflected, refracted) ray's state beside its DevRay in the path queue. */
 typedef struct DevPathState {
   zk_f4 weight;      /* offset  0: RGB throughput; w = pad */
-  zk_u32 pixel;      /* offset 16: y * width + x */
-  zk_u32 sample;     /* offset 20 */
-  zk_u32 depth;      /* offset 24: 0 for camera rays */
-  zk_u32 address;    /* offset 28: ray-tree address (hash of the branches taken), for random numbers */
-} DevPathState;      /* total: 32 bytes */
+  zk_f4 absorption;  /* offset 16: σ of the medium the ray travels in (0 in air); w = pad */
+  zk_u32 pixel;      /* offset 32: y * width + x */
+  zk_u32 sample;     /* offset 36 */
+  zk_u32 depth;      /* offset 40: 0 for camera rays, +1 per reflection or refraction */
+  zk_u32 address;    /* offset 44: ray-tree address (hash of the branches taken), for random numbers */
+} DevPathState;      /* total: 48 bytes */
 
 /* What an unoccluded shadow ray adds to its pixel; beside its DevRay in the shadow queue. */
 typedef struct DevShadowInfo {
@@ -280,7 +285,7 @@ typedef struct DevShadowInfo {
   F(DevLight, color, 16)            \
   F(DevLight, edge_u, 32)           \
   F(DevLight, edge_v, 48)           \
-  S(DevFrame, 128, 16)              \
+  S(DevFrame, 144, 16)              \
   F(DevFrame, eye, 0)               \
   F(DevFrame, forward, 16)          \
   F(DevFrame, right, 32)            \
@@ -295,12 +300,17 @@ typedef struct DevShadowInfo {
   F(DevFrame, area_samples, 116)    \
   F(DevFrame, triangle_count, 120)  \
   F(DevFrame, ray_epsilon, 124)     \
-  S(DevPathState, 32, 16)           \
+  F(DevFrame, max_depth, 128)       \
+  F(DevFrame, glossy_samples, 132)  \
+  F(DevFrame, min_weight, 136)      \
+  F(DevFrame, pad0, 140)            \
+  S(DevPathState, 48, 16)           \
   F(DevPathState, weight, 0)        \
-  F(DevPathState, pixel, 16)        \
-  F(DevPathState, sample, 20)       \
-  F(DevPathState, depth, 24)        \
-  F(DevPathState, address, 28)      \
+  F(DevPathState, absorption, 16)   \
+  F(DevPathState, pixel, 32)        \
+  F(DevPathState, sample, 36)       \
+  F(DevPathState, depth, 40)        \
+  F(DevPathState, address, 44)      \
   S(DevShadowInfo, 16, 16)          \
   F(DevShadowInfo, contribution, 0)
 

@@ -25,6 +25,7 @@ __kernel void generate_camera_rays(__global const uint* pixel_order, uint first_
   rays[i] = r;
   DevPathState s;
   s.weight = (float4)(1.0f, 1.0f, 1.0f, 0.0f);
+  s.absorption = (float4)(0.0f);
   s.pixel = pixel;
   s.sample = sample;
   s.depth = 0u;

@@ -5,8 +5,11 @@
  * Writes: the ambient term (and the background for misses) straight into pixel sums; one
  *         shadow ray per point light and S per area light into the shadow queue (an atomic
  *         counter hands out slots), each carrying what it adds if nothing blocks it.
- * Next stage: intersect_any on the shadow queue, then accumulate.
- * (Mirror, glossy and refracted rays are spawned here too once the renderer has them.) */
+ *         Below the maximum depth, the mirror ray (or G glossy rays in the cone of half-angle g,
+ *         at the camera ray's hit) and the refracted ray (total internal reflection sends its
+ *         weight along the mirror ray) into the next path queue, with their weights.
+ * Next stage: intersect_any on the shadow queue, then accumulate; then intersect_closest on
+ * the next path queue. */
 
 /* The light's contribution through one sample point, or 0 when it cannot light the point. */
 inline float3 zk_phong(float3 n, float3 v, float3 l, float3 e, float3 kd_c, float ks, float shininess) {
@@ -26,17 +29,24 @@ __kernel void shade_surface(uint count, __global const DevRay* rays, __global co
                             __global const DevMaterial* materials, __global const DevTexture* textures,
                             __global const float* texels, __global const DevLight* lights,
                             __global DevRay* shadow_rays, __global DevShadowInfo* shadow_info,
-                            __global uint* shadow_count, __global long* sums) {
+                            __global long* sums, __global DevRay* next_rays, __global DevPathState* next_paths,
+                            __global uint* counters) {
+  /* counters[0]: shadow rays written, counters[1]: next-depth rays written. */
+  __global uint* shadow_count = counters;
+  __global uint* next_count = counters + 1;
   const uint i = get_global_id(0);
   if (i >= count) return;
   const DevHit hit = hits[i];
   const DevPathState path = paths[i];
-  const float3 weight = path.weight.xyz;
+  const DevRay ray = rays[i];
+  /* Inside a medium the weight falls by exp(-σ·d) over the distance d travelled. */
+  float3 weight = path.weight.xyz;
+  if (any(path.absorption.xyz > 0.0f))
+    weight *= exp(-path.absorption.xyz * (hit.t * length(ray.dir_tmax.xyz)));
   if (hit.id == ZK_MISS) {
     zk_add_to_pixel(sums, path.pixel, weight * frame.background.xyz);
     return;
   }
-  const DevRay ray = rays[i];
   const float3 d = ray.dir_tmax.xyz;
   const float3 p = ray.org_tmin.xyz + hit.t * d;
 
@@ -57,6 +67,7 @@ __kernel void shade_surface(uint count, __global const DevRay* rays, __global co
   }
   ng = normalize(ng);
   ns = normalize(ns);
+  const int entering = dot(ng, d) < 0.0f; /* from the side the geometric normal points to */
   if (dot(ng, d) > 0.0f) ng = -ng;
   if (dot(ns, d) > 0.0f) ns = -ns;
   const float3 v = -normalize(d);
@@ -98,5 +109,73 @@ __kernel void shade_surface(uint count, __global const DevRay* rays, __global co
       info.contribution = (float4)(c, as_float(path.pixel));
       shadow_info[slot] = info;
     }
+  }
+
+  /* Reflection and refraction rays. */
+  if (path.depth >= frame.max_depth) return;
+  const float kr = zk_material_scalar(m.kr, textures, texels, uv);
+  const float kt = zk_material_scalar(m.kt, textures, texels, uv);
+  if (!(kr > 0.0f) && !(kt > 0.0f)) return;
+  const float3 dn = normalize(d);
+  const float cosi = -dot(dn, ns);
+  float3 reflect_weight = weight * kr;
+  float3 refract_weight = weight * kt;
+  float3 refracted = (float3)(0.0f);
+  if (kt > 0.0f) {
+    const float ior = zk_material_scalar(m.ior, textures, texels, uv);
+    const float eta = entering ? 1.0f / ior : ior;
+    const float k = 1.0f - eta * eta * (1.0f - cosi * cosi);
+    if (k < 0.0f) { /* total internal reflection */
+      reflect_weight += refract_weight;
+      refract_weight = (float3)(0.0f);
+    } else {
+      refracted = eta * dn + (eta * cosi - sqrt(k)) * ns;
+    }
+  }
+  const float3 mirror = dn + 2.0f * cosi * ns;
+  if (max(reflect_weight.x, max(reflect_weight.y, reflect_weight.z)) >= frame.min_weight) {
+    const float gloss = zk_material_scalar(m.gloss, textures, texels, uv);
+    const uint rays_out = gloss > 0.0f && path.depth == 0u ? max(1u, frame.glossy_samples) : 1u;
+    const float3 w = reflect_weight / (float)rays_out;
+    /* An orthonormal frame around the mirror direction, for the glossy cone. */
+    const float3 helper = fabs(mirror.x) > 0.5f ? (float3)(0.0f, 1.0f, 0.0f) : (float3)(1.0f, 0.0f, 0.0f);
+    const float3 t1 = normalize(cross(mirror, helper)), t2 = cross(mirror, t1);
+    const float cos_max = cos(gloss);
+    const uint slot0 = atomic_add(next_count, rays_out);
+    for (uint g = 0; g < rays_out; ++g) {
+      float3 dir = mirror;
+      uint branch = 1u;
+      if (rays_out > 1u) { /* uniform in the cone's solid angle */
+        const float a = zk_random(frame.seed, path.pixel, path.sample, path.address, ZK_RNG_GLOSSY + 2u * g);
+        const float b = zk_random(frame.seed, path.pixel, path.sample, path.address, ZK_RNG_GLOSSY + 2u * g + 1u);
+        const float cz = 1.0f - a * (1.0f - cos_max), sz = sqrt(max(0.0f, 1.0f - cz * cz));
+        const float phi = 6.28318530718f * b;
+        dir = cz * mirror + sz * (cos(phi) * t1 + sin(phi) * t2);
+        if (dot(dir, ng) < 0.0f) dir -= 2.0f * dot(dir, ng) * ng; /* not into the surface */
+        branch = 3u + g;
+      }
+      DevRay nr;
+      nr.org_tmin = (float4)(p + frame.ray_epsilon * ng, 0.0f);
+      nr.dir_tmax = (float4)(dir, INFINITY);
+      DevPathState np = path;
+      np.weight = (float4)(w, 0.0f);
+      np.depth = path.depth + 1u;
+      np.address = zk_child_address(path.address, branch);
+      next_rays[slot0 + g] = nr;
+      next_paths[slot0 + g] = np; /* the medium stays: a reflection stays on its side */
+    }
+  }
+  if (max(refract_weight.x, max(refract_weight.y, refract_weight.z)) >= frame.min_weight) {
+    const uint slot = atomic_inc(next_count);
+    DevRay nr;
+    nr.org_tmin = (float4)(p - frame.ray_epsilon * ng, 0.0f); /* the other side */
+    nr.dir_tmax = (float4)(refracted, INFINITY);
+    DevPathState np = path;
+    np.weight = (float4)(refract_weight, 0.0f);
+    np.absorption = entering ? (float4)(zk_material_rgb(m.absorption, textures, texels, uv), 0.0f) : (float4)(0.0f);
+    np.depth = path.depth + 1u;
+    np.address = zk_child_address(path.address, 2u);
+    next_rays[slot] = nr;
+    next_paths[slot] = np;
   }
 }

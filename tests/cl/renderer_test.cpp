@@ -218,3 +218,166 @@ TEST_CASE("renderer: a rectangle light with nothing in the way lights the floor 
     }
   CHECK(checked > 500);
 }
+
+namespace {
+
+// An axis-aligned box as 12 outward-facing triangles, all of one material except the top face's two.
+MeshObject box(const Vec3& lo, const Vec3& hi, uint32_t material, uint32_t top_material) {
+  MeshObject b;
+  for (int i = 0; i < 8; ++i) b.mesh.positions.push_back({i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z});
+  // Faces counter-clockwise seen from outside: -x, +x, -y, +y (top), -z, +z.
+  const glm::uvec3 tris[12] = {{0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}, {0, 1, 5}, {0, 5, 4},
+                               {2, 6, 7}, {2, 7, 3}, {0, 2, 3}, {0, 3, 1}, {4, 5, 7}, {4, 7, 6}};
+  for (int t = 0; t < 12; ++t) {
+    b.mesh.triangles.push_back(tris[t]);
+    b.triangle_material.push_back(t == 6 || t == 7 ? top_material : material);
+  }
+  return b;
+}
+
+Material transparent(float ior, const Vec3& absorption) {
+  Material m = phong_material(Vec3(1.0f), 0.0f, 0.0f, 1.0f);
+  m.kt = MaterialParam::value(1.0f);
+  m.ior = MaterialParam::value(ior);
+  m.absorption = MaterialParam::rgb(absorption);
+  return m;
+}
+
+Scene ball_behind_a_slab(bool with_slab, const Vec3& absorption) {
+  Scene scene;
+  scene.materials.push_back(phong_material({0.9f, 0.7f, 0.5f}, 0.8f, 0.4f, 15.0f));
+  scene.materials.push_back(transparent(1.0f, absorption));
+  scene.spheres.push_back({"ball", "", Vec3(0, 0, -2), 1.0f, 1});
+  Light light;
+  light.position = {1, 2, -1};  // behind the slab, beside the ball: the slab never shadows it
+  scene.lights.push_back(light);
+  if (with_slab) scene.meshes.push_back(box({-3, -3, 0.5f}, {3, 3, 0.7f}, 2, 2));
+  return scene;
+}
+
+}  // namespace
+
+TEST_CASE("renderer: a slab with η = 1 and σ = 0 is invisible; with σ > 0 it attenuates by exp(-σ·d)", "[cl]") {
+  RenderSettings s;
+  s.width = s.height = 40;
+  s.ambient = Vec3(0.1f);
+  ClContext& cl = test_cl_context();
+  const std::vector<float> bare = Renderer(cl, ball_behind_a_slab(false, Vec3(0.0f))).render(s);
+  const std::vector<float> clear = Renderer(cl, ball_behind_a_slab(true, Vec3(0.0f))).render(s);
+  const Vec3 sigma(0.8f, 0.0f, 2.0f);
+  const std::vector<float> tinted = Renderer(cl, ball_behind_a_slab(true, sigma)).render(s);
+  const Camera camera;
+  size_t checked = 0;
+  for (int y = 0; y < s.height; ++y)
+    for (int x = 0; x < s.width; ++x) {
+      const Vec3 b = pixel(bare, s.width, x, y), c = pixel(clear, s.width, x, y), t = pixel(tinted, s.width, x, y);
+      CAPTURE(x, y, b.x, c.x, t.x);
+      // The secondary rays leave each slab face from 1e-4 of the scene off the surface: the
+      // ray behind is displaced by that much: values move by ~1e-4, up to 0.5 % on the
+      // specular highlight's steep flank.
+      CHECK(c.x == Approx(b.x).epsilon(5e-3).margin(1e-3));
+      CHECK(c.z == Approx(b.z).epsilon(5e-3).margin(1e-3));
+      // Against the image through the clear slab (the same rays): exp(-σ·d), d = 0.2 / |cos θ|
+      // (less the two offsets off the faces: 0.2 % of d here, so σ·d to 2e-3 relative).
+      const double d = 0.2 / std::fabs(ray_direction(camera, s.width, s.height, x, y).z);
+      CHECK(t.x == Approx(c.x * std::exp(-0.8 * d)).epsilon(2e-3).margin(1e-6));
+      CHECK(t.y == Approx(c.y).margin(1e-6));
+      CHECK(t.z == Approx(c.z * std::exp(-2.0 * d)).epsilon(2e-3).margin(1e-6));
+      checked += b.x > 0.2f;
+    }
+  CHECK(checked > 30);  // the ball is in view, lit
+}
+
+TEST_CASE("renderer: past the critical angle, refraction reflects totally (as a mirror would)", "[cl]") {
+  // The camera inside a glass block looks up at its top face at about 70° from the normal,
+  // beyond η = 1.5's critical angle (41.8°): the face must look exactly like a mirror.
+  auto scene_with_top = [](const Material& top) {
+    Scene scene;
+    scene.materials.push_back(phong_material({0.3f, 0.6f, 0.9f}, 1.0f, 0.0f, 1.0f));  // walls
+    scene.materials.push_back(top);
+    scene.meshes.push_back(box({-50, -1, -50}, {50, 1, 50}, 1, 2));
+    scene.camera.position = {0, -0.5f, 0};
+    scene.camera.forward = glm::normalize(Vec3(0, std::cos(glm::radians(70.0f)), -std::sin(glm::radians(70.0f))));
+    scene.camera.up = glm::normalize(glm::cross(glm::cross(scene.camera.forward, Vec3(0, 1, 0)), scene.camera.forward));
+    scene.camera.fov_y_degrees = 10.0f;
+    return scene;
+  };
+  Material mirror = phong_material(Vec3(1.0f), 0.0f, 0.0f, 1.0f);
+  mirror.kr = MaterialParam::value(1.0f);
+  RenderSettings s;
+  s.width = s.height = 24;
+  s.ambient = Vec3(0.5f);
+  s.max_depth = 2;
+  ClContext& cl = test_cl_context();
+  RenderStats glass_stats;
+  const std::vector<float> glass = Renderer(cl, scene_with_top(transparent(1.5f, Vec3(0.0f)))).render(s, &glass_stats);
+  const std::vector<float> mirrored = Renderer(cl, scene_with_top(mirror)).render(s);
+  CHECK(std::memcmp(glass.data(), mirrored.data(), glass.size() * sizeof(float)) == 0);
+  CHECK(glass_stats.secondary_rays >= size_t(s.width) * s.height);  // every camera ray reflected
+  CHECK(pixel(glass, s.width, 12, 12).x > 0.1f);                    // and saw the lit floor
+}
+
+TEST_CASE("renderer: between two mirrors rays stop at the maximum depth", "[cl]") {
+  Scene scene;
+  Material mirror = phong_material(Vec3(0.5f), 0.5f, 0.0f, 1.0f);
+  mirror.kr = MaterialParam::value(0.9f);
+  scene.materials.push_back(mirror);
+  for (const float z : {-1.0f, 1.0f}) {
+    MeshObject q;
+    q.mesh.positions = {{-100, -100, z}, {100, -100, z}, {100, 100, z}, {-100, 100, z}};
+    q.mesh.triangles = {{0, 1, 2}, {0, 2, 3}};
+    q.triangle_material = {1, 1};
+    scene.meshes.push_back(q);
+  }
+  scene.camera.position = {0, 0, 0};
+  scene.camera.fov_y_degrees = 20.0f;
+  RenderSettings s;
+  s.width = s.height = 16;
+  s.ambient = Vec3(1.0f);
+  for (const int depth : {0, 1, 3}) {
+    s.max_depth = depth;
+    RenderStats stats;
+    const std::vector<float> rgb = Renderer(test_cl_context(), scene).render(s, &stats);
+    CAPTURE(depth);
+    CHECK(stats.max_depth_reached == depth);
+    CHECK(stats.secondary_rays == size_t(depth) * s.width * s.height);
+    // Each bounce adds ambient·kd·C times 0.9^k: the centre pixel is their sum, k = 0 … depth.
+    double expect = 0.0;
+    for (int k = 0; k <= depth; ++k) expect += 0.25 * std::pow(0.9, k);
+    CHECK(pixel(rgb, s.width, 8, 8).x == Approx(expect).margin(1e-5));
+  }
+}
+
+TEST_CASE("renderer: glossy reflection of a tiny angle is the mirror; wider angles blur, not brighten", "[cl]") {
+  auto scene_with_gloss = [](float gloss) {
+    Scene scene;
+    Material floor = phong_material(Vec3(0.2f), 0.2f, 0.0f, 1.0f);
+    floor.kr = MaterialParam::value(0.8f);
+    floor.gloss = MaterialParam::value(gloss);
+    scene.materials.push_back(floor);
+    scene.materials.push_back(phong_material({1.0f, 0.5f, 0.2f}, 1.0f, 0.0f, 1.0f));
+    scene.meshes.push_back(floor_quad(50.0f, 1));
+    scene.spheres.push_back({"ball", "", Vec3(0, 1, -3), 1.0f, 2});
+    scene.camera.position = {0, 1.5f, 3};
+    scene.camera.forward = glm::normalize(Vec3(0, -1.5f, -6));
+    scene.camera.up = glm::normalize(glm::cross(glm::cross(scene.camera.forward, Vec3(0, 1, 0)), scene.camera.forward));
+    return scene;
+  };
+  RenderSettings s;
+  s.width = s.height = 32;
+  s.ambient = Vec3(1.0f);
+  s.glossy_samples = 8;
+  ClContext& cl = test_cl_context();
+  const std::vector<float> mirror = Renderer(cl, scene_with_gloss(0.0f)).render(s);
+  const std::vector<float> tiny = Renderer(cl, scene_with_gloss(1e-5f)).render(s);
+  const std::vector<float> wide = Renderer(cl, scene_with_gloss(glm::radians(20.0f))).render(s);
+  double sum_mirror = 0, sum_wide = 0, differ = 0;
+  for (size_t i = 0; i < mirror.size(); ++i) {
+    CHECK(tiny[i] == Approx(mirror[i]).margin(1e-4));
+    sum_mirror += mirror[i];
+    sum_wide += wide[i];
+    differ += std::fabs(wide[i] - mirror[i]);
+  }
+  CHECK(differ > 1.0);                                     // the wide cone does blur
+  CHECK(sum_wide == Approx(sum_mirror).epsilon(0.1));      // but adds no energy
+}

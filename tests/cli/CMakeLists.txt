@@ -76,7 +76,7 @@ add_test(NAME "cli: render a JSON scene" COMMAND ${ZRAK_BIN} render ${PROJECT_SO
   -o ${CMAKE_CURRENT_BINARY_DIR}/cornell_spheres.png --size 64x64)
 set_tests_properties("cli: render a JSON scene" PROPERTIES
   ENVIRONMENT "ZRAK_CACHE_DIR=${CMAKE_BINARY_DIR}/test-kernel-cache"
-  PASS_REGULAR_EXPRESSION "cornell_spheres.png, 64x64, 1 spp.*rays: 4096 camera, [0-9]+ shadow")
+  PASS_REGULAR_EXPRESSION "cornell_spheres.png, 64x64, 1 spp.*rays: 4096 camera, [0-9]+ reflected/refracted")
 add_test(NAME "cli: render --preview" COMMAND ${ZRAK_BIN} render ${PROJECT_SOURCE_DIR}/scenes/cornell_spheres.json
   -o ${CMAKE_CURRENT_BINARY_DIR}/cornell_preview.png --size 64x64 --preview)
 set_tests_properties("cli: render --preview" PROPERTIES

@@ -55,13 +55,15 @@ int run_render(const RenderOptions& o) {
     for (double ms : stats.stage_ms) sum += ms;
     return sum;
   }();
-  const size_t rays = stats.camera_rays + stats.shadow_rays;
+  const size_t rays = stats.camera_rays + stats.secondary_rays + stats.shadow_rays;
   std::printf("zrak render: %s → %s, %dx%d, %d spp, on %s\n", o.input.c_str(), o.out.c_str(), settings.width,
               settings.height, settings.samples_per_pixel, cl.device().name.c_str());
   std::printf("  load %.1f ms, setup (kd-tree, upload) %.1f ms, frame %.1f ms in %d batch%s\n", ms_between(t0, t1),
               ms_between(t1, t2), stats.total_ms, stats.batches, stats.batches == 1 ? "" : "es");
-  std::printf("  rays: %zu camera, %zu shadow; %.2f Mrays/s over the frame's device time (%.1f ms)\n",
-              stats.camera_rays, stats.shadow_rays, device_ms > 0 ? rays / device_ms * 1e-3 : 0.0, device_ms);
+  std::printf("  rays: %zu camera, %zu reflected/refracted (to depth %d), %zu shadow; %.2f Mrays/s over the frame's "
+              "device time (%.1f ms)\n",
+              stats.camera_rays, stats.secondary_rays, stats.max_depth_reached, stats.shadow_rays,
+              device_ms > 0 ? rays / device_ms * 1e-3 : 0.0, device_ms);
   for (int s = 0; s < kStageCount; ++s)
     std::printf("    %-22s %9.2f ms\n", stage_name(static_cast<Stage>(s)), stats.stage_ms[s]);
   (void)t3;
