@@ -7,10 +7,12 @@
 // O(log N) levels, the build is O(N log N). Subtrees near the root are built on their own
 // threads and spliced into the depth-first node array.
 #include <algorithm>
-#include <array>
 #include <chrono>
+#include <climits>
 #include <cmath>
+#include <cstring>
 #include <future>
+#include <memory>
 #include <sstream>
 #include <thread>
 
@@ -20,9 +22,12 @@
 namespace zrak {
 namespace {
 
+// 32 bytes, the box first: the binning loads min.xyz + max.x and min.z + max.xyz as two
+// 4-float vectors without reading past the reference.
 struct Ref {
-  uint32_t tri;
   Bounds3 box;  // the triangle's bounds clipped to the current node
+  uint32_t tri;
+  uint32_t pad;
 };
 
 enum class Side { kBelow, kAbove };
@@ -47,6 +52,7 @@ struct Output {
   void append(const Output& o) {
     const zk_u32 node_base = static_cast<zk_u32>(nodes.size());
     const zk_u32 prim_base = static_cast<zk_u32>(leaf_primitives.size());
+    nodes.reserve(nodes.size() + o.nodes.size());
     for (DevKdNode n : o.nodes) {
       if (zk_node_is_leaf(n))
         n = zk_make_leaf(zk_node_prim_offset(n) + prim_base, zk_node_prim_count(n));
@@ -62,119 +68,312 @@ struct Output {
   }
 };
 
+// A growable array of references that keeps its memory from node to node (it only grows),
+// raw memory that the partition writes whole references into (nothing to construct first).
+class RefBuffer {
+ public:
+  Ref* reserve(size_t n) {
+    if (n > capacity_) {
+      capacity_ = std::max(n, capacity_ + capacity_ / 2);
+      data_.reset(static_cast<Ref*>(::operator new(capacity_ * sizeof(Ref))));
+    }
+    return data_.get();
+  }
+
+ private:
+  struct Free {
+    void operator()(Ref* p) const { ::operator delete(p); }
+  };
+  std::unique_ptr<Ref, Free> data_;
+  size_t capacity_ = 0;
+};
+
+// One build task's memory: the children's references of the node at each depth. A node's
+// references live in its parent's level until both its subtrees are built.
+struct Scratch {
+  RefBuffer below[ZK_KD_MAX_DEPTH + 2], above[ZK_KD_MAX_DEPTH + 2];
+};
+
+// Four-float and four-int vectors (GCC and Clang vector extensions): the binning and the
+// binned SAH run lane by lane with exactly the scalar arithmetic.
+typedef float F4 __attribute__((vector_size(16)));
+typedef int32_t I4 __attribute__((vector_size(16)));
+inline F4 splat(float x) { return F4{x, x, x, x}; }
+
+// The surface area of a box with these extents, as Bounds3::surface_area computes it.
+inline float area_of(const float e[3]) { return 2.0f * (e[0] * e[1] + e[1] * e[2] + e[2] * e[0]); }
+
+// SAH costs of the splits of one node: the node's extents and 1 / area computed once, and
+// the children's areas bit for bit as Bounds3::surface_area would give them.
+struct SahEval {
+  float lo[3], hi[3], ext[3];
+  float inv_area, traversal_cost, intersect_cost, empty_bonus;
+
+  SahEval(const Bounds3& box, const KdBuildOptions& opt)
+      : inv_area(1.0f / box.surface_area()),
+        traversal_cost(opt.traversal_cost),
+        intersect_cost(opt.intersect_cost),
+        empty_bonus(opt.empty_bonus) {
+    const Vec3 e = box.extent();
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = box.min[a];
+      hi[a] = box.max[a];
+      ext[a] = e[a];
+    }
+  }
+
+  // SAH cost of a split with nb references below and na above.
+  float operator()(int axis, float pos, size_t nb, size_t na) const {
+    float eb[3] = {ext[0], ext[1], ext[2]}, ea[3] = {ext[0], ext[1], ext[2]};
+    eb[axis] = pos - lo[axis];
+    ea[axis] = hi[axis] - pos;
+    const float area_b = lo[axis] > pos ? 0.0f : area_of(eb);  // an empty child has no area
+    const float area_a = pos > hi[axis] ? 0.0f : area_of(ea);
+    const float pb = area_b * inv_area, pa = area_a * inv_area;
+    const float bonus = (nb == 0 || na == 0) ? empty_bonus : 0.0f;
+    return traversal_cost +
+           intersect_cost * (1.0f - bonus) * (pb * static_cast<float>(nb) + pa * static_cast<float>(na));
+  }
+
+  // (*this)(axis, pos, nb + planar, na) and (*this)(axis, pos, nb, na + planar): the planar
+  // references below, or above. The children's areas are computed once.
+  void planar_pair(int axis, float pos, size_t nb, size_t na, size_t planar, float& below, float& above) const {
+    float eb[3] = {ext[0], ext[1], ext[2]}, ea[3] = {ext[0], ext[1], ext[2]};
+    eb[axis] = pos - lo[axis];
+    ea[axis] = hi[axis] - pos;
+    const float area_b = lo[axis] > pos ? 0.0f : area_of(eb);
+    const float area_a = pos > hi[axis] ? 0.0f : area_of(ea);
+    const float pb = area_b * inv_area, pa = area_a * inv_area;
+    const size_t nb1 = nb + planar, na2 = na + planar;
+    const float bonus1 = (nb1 == 0 || na == 0) ? empty_bonus : 0.0f;
+    const float bonus2 = (nb == 0 || na2 == 0) ? empty_bonus : 0.0f;
+    below = traversal_cost +
+            intersect_cost * (1.0f - bonus1) * (pb * static_cast<float>(nb1) + pa * static_cast<float>(na));
+    above = traversal_cost +
+            intersect_cost * (1.0f - bonus2) * (pb * static_cast<float>(nb) + pa * static_cast<float>(na2));
+  }
+};
+
+// A triangle's vertices, copied out of the mesh once: clipping fetches them with one load.
+struct TriVerts {
+  Vec3 v[3];
+};
+
+// A box as two vectors (x, y, z, 0), with Bounds3's operations lane by lane, bit for bit:
+// glm::min(x, y) is y < x ? y : x and glm::max(x, y) is x < y ? y : x.
+struct BoxV {
+  F4 lo, hi;
+};
+inline BoxV to_v(const Bounds3& b) {
+  return {F4{b.min.x, b.min.y, b.min.z, 0.0f}, F4{b.max.x, b.max.y, b.max.z, 0.0f}};
+}
+inline Bounds3 to_bounds(const BoxV& b) {
+  Bounds3 r;
+  r.min = Vec3(b.lo[0], b.lo[1], b.lo[2]);
+  r.max = Vec3(b.hi[0], b.hi[1], b.hi[2]);
+  return r;
+}
+inline BoxV intersect(const BoxV& a, const BoxV& b) { return {a.lo < b.lo ? b.lo : a.lo, b.hi < a.hi ? b.hi : a.hi}; }
+inline bool is_empty(const BoxV& b) {
+  const I4 m = b.lo > b.hi;
+  return (m[0] | m[1] | m[2]) != 0;
+}
+inline BoxV empty_box() { return {splat(kInfinity), splat(-kInfinity)}; }
+
+void clip_triangle_pair(const TriVerts& t, const BoxV& box1, const BoxV& box2, BoxV& r1, BoxV& r2);
+
 class Builder {
  public:
-  Builder(const Mesh& mesh, const std::vector<Sphere3>& spheres, const KdBuildOptions& options, int max_depth,
-          int parallel_depth, float clip_margin)
+  Builder(const Mesh& mesh, const TriVerts* tris, const std::vector<Sphere3>& spheres, const KdBuildOptions& options,
+          int max_depth, int parallel_depth, float clip_margin)
       : mesh_(mesh),
+        tris_(tris),
         spheres_(spheres),
         opt_(options),
         max_depth_(max_depth),
         parallel_depth_(parallel_depth),
         clip_margin_(clip_margin) {}
 
-  void build(Output& out, const Bounds3& box, std::vector<Ref> refs, int depth, int bad_refines) const {
-    const size_t n = refs.size();
+  // Builds the subtree over refs[0 … n-1] (which stay untouched) into `out`.
+  void build(Output& out, Scratch& scratch, const Bounds3& box, const Ref* refs, size_t n, int depth,
+             int bad_refines) const {
     const float area = box.surface_area();
     const float leaf_cost = opt_.intersect_cost * static_cast<float>(n);
 
     // Choose the split, or decide this node is a leaf.
     Split split;
     if (n > 1 && depth < max_depth_ && area > 0.0f)
-      split = n > static_cast<size_t>(opt_.exact_below) ? find_binned(box, refs) : find_exact(box, refs);
+      split = n > static_cast<size_t>(opt_.exact_below) ? find_binned(box, refs, n) : find_exact(box, refs, n);
     if (split.axis >= 0 && split.cost > leaf_cost) ++bad_refines;
     if (split.axis < 0 || (split.cost > 4.0f * leaf_cost && n < 16) || bad_refines >= 3) {
-      make_leaf(out, box, refs, depth);
+      make_leaf(out, box, refs, n, depth);
       return;
     }
 
     // Partition the references, clipping those that straddle the plane to each child.
+    const int axis = split.axis;
+    const float pos = split.pos;
     Bounds3 below_box = box, above_box = box;
-    below_box.max[split.axis] = split.pos;
-    above_box.min[split.axis] = split.pos;
-    std::vector<Ref> below, above;
-    below.reserve(n);
-    above.reserve(n);
-    for (const Ref& r : refs) {
-      const float lo = r.box.min[split.axis], hi = r.box.max[split.axis];
-      if (lo == split.pos && hi == split.pos) {
-        (split.planar_side == Side::kBelow ? below : above).push_back(r);
-      } else if (hi <= split.pos) {
-        below.push_back(r);
-      } else if (lo >= split.pos) {
-        above.push_back(r);
+    below_box.max[axis] = pos;
+    above_box.min[axis] = pos;
+    Ref* const below = scratch.below[depth].reserve(n);
+    Ref* const above = scratch.above[depth].reserve(n);
+    size_t nb = 0, na = 0;
+    const bool planar_below = split.planar_side == Side::kBelow;
+    for (size_t i = 0; i < n; ++i) {
+      const Ref& r = refs[i];
+      const float* const b = &r.box.min.x;  // min.xyz, max.xyz (a glm index would branch)
+      const float lo = b[axis], hi = b[3 + axis];
+      if (hi <= pos) {
+        if (lo == pos && !planar_below)
+          above[na++] = r;  // lying in the plane
+        else
+          below[nb++] = r;
+      } else if (lo >= pos) {
+        above[na++] = r;
       } else {
-        const Bounds3 bb = clip_reference(r, below_box), ab = clip_reference(r, above_box);
-        if (!bb.empty()) below.push_back({r.tri, bb});
-        if (!ab.empty()) above.push_back({r.tri, ab});
+        Bounds3 bb, ab;
+        clip_reference(r, below_box, above_box, bb, ab);
+        if (!bb.empty()) below[nb++] = {bb, r.tri, 0};
+        if (!ab.empty()) above[na++] = {ab, r.tri, 0};
       }
     }
-    refs.clear();
-    refs.shrink_to_fit();
 
     // Emit this node, then the subtree below (next in the array), then the one above.
     const size_t self = out.nodes.size();
     out.nodes.push_back({});
     out.sah_area_cost += opt_.traversal_cost * area;
-    if (depth < parallel_depth_ && below.size() + above.size() > 4096) {
-      Output below_out, above_out;
+    if (depth < parallel_depth_ && nb + na > 4096) {
+      // The subtree below goes straight on after this node, on a thread of its own; the
+      // one above into an array of its own, appended when both are done.
+      Output above_out;
       auto task = std::async(std::launch::async, [&] {
-        build(below_out, below_box, std::move(below), depth + 1, bad_refines);
+        Scratch own;
+        build(out, own, below_box, below, nb, depth + 1, bad_refines);
       });
-      build(above_out, above_box, std::move(above), depth + 1, bad_refines);
+      // (Should this throw, the future's destructor waits for the task before `out` goes.)
+      build(above_out, scratch, above_box, above, na, depth + 1, bad_refines);
       task.get();
-      out.append(below_out);
-      out.nodes[self] = zk_make_interior(split.axis, split.pos, static_cast<zk_u32>(out.nodes.size()));
+      out.nodes[self] = zk_make_interior(axis, pos, static_cast<zk_u32>(out.nodes.size()));
       out.append(above_out);
     } else {
-      build(out, below_box, std::move(below), depth + 1, bad_refines);
-      out.nodes[self] = zk_make_interior(split.axis, split.pos, static_cast<zk_u32>(out.nodes.size()));
-      build(out, above_box, std::move(above), depth + 1, bad_refines);
+      build(out, scratch, below_box, below, nb, depth + 1, bad_refines);
+      out.nodes[self] = zk_make_interior(axis, pos, static_cast<zk_u32>(out.nodes.size()));
+      build(out, scratch, above_box, above, na, depth + 1, bad_refines);
     }
   }
 
  private:
-  // SAH cost of a split with nb references below and na above.
-  float sah(const Bounds3& box, int axis, float pos, size_t nb, size_t na, float inv_area) const {
-    Bounds3 b = box, a = box;
-    b.max[axis] = pos;
-    a.min[axis] = pos;
-    const float pb = b.surface_area() * inv_area, pa = a.surface_area() * inv_area;
-    const float bonus = (nb == 0 || na == 0) ? opt_.empty_bonus : 0.0f;
-    return opt_.traversal_cost +
-           opt_.intersect_cost * (1.0f - bonus) * (pb * static_cast<float>(nb) + pa * static_cast<float>(na));
-  }
-
-  Split find_binned(const Bounds3& box, const std::vector<Ref>& refs) const {
+  Split find_binned(const Bounds3& box, const Ref* refs, size_t n) const {
     constexpr int kMaxBins = 64;
     const int nbins = std::clamp(opt_.bins, 4, kMaxBins);
-    const float inv_area = 1.0f / box.surface_area();
     // One pass over the references fills the bins of all three axes.
-    uint32_t starts[3][kMaxBins] = {}, ends[3][kMaxBins] = {};
-    Vec3 scale;
+    uint32_t starts[3][kMaxBins], ends[3][kMaxBins];
+    for (int a = 0; a < 3; ++a)
+      for (int i = 0; i < nbins; ++i) starts[a][i] = ends[a][i] = 0;
+    float scale[3];
     for (int a = 0; a < 3; ++a) {
       const float extent = box.max[a] - box.min[a];
       scale[a] = extent > 0.0f ? static_cast<float>(nbins) / extent : 0.0f;
     }
-    const float top = static_cast<float>(nbins - 1);
-    for (const Ref& r : refs)
-      for (int a = 0; a < 3; ++a) {
-        // Clamped in float, so that rounding at the node's faces stays in range.
-        ++starts[a][static_cast<int>(std::clamp((r.box.min[a] - box.min[a]) * scale[a], 0.0f, top))];
-        ++ends[a][static_cast<int>(std::clamp((r.box.max[a] - box.min[a]) * scale[a], 0.0f, top))];
+    // Lanes: start x, y, z, end x from min.xyz + max.x; start z, end x, y, z from min.z +
+    // max.xyz. Clamped in float, so that rounding at the node's faces stays in range (the
+    // coordinates are finite: clamping by max and min is std::clamp).
+    const F4 off0 = {box.min.x, box.min.y, box.min.z, box.min.x};
+    const F4 off1 = {box.min.z, box.min.x, box.min.y, box.min.z};
+    const F4 sc0 = {scale[0], scale[1], scale[2], scale[0]};
+    const F4 sc1 = {scale[2], scale[0], scale[1], scale[2]};
+    const F4 zero = splat(0.0f), top = splat(static_cast<float>(nbins - 1));
+    for (size_t k = 0; k < n; ++k) {
+      const float* p = &refs[k].box.min.x;
+      F4 v0, v1;
+      std::memcpy(&v0, p, sizeof v0);
+      std::memcpy(&v1, p + 2, sizeof v1);
+      F4 t0 = (v0 - off0) * sc0, t1 = (v1 - off1) * sc1;
+      t0 = t0 < zero ? zero : t0;
+      t1 = t1 < zero ? zero : t1;
+      t0 = top < t0 ? top : t0;
+      t1 = top < t1 ? top : t1;
+      const I4 b0 = __builtin_convertvector(t0, I4), b1 = __builtin_convertvector(t1, I4);
+      ++starts[0][b0[0]];
+      ++starts[1][b0[1]];
+      ++starts[2][b0[2]];
+      ++ends[0][b1[1]];
+      ++ends[1][b1[2]];
+      ++ends[2][b1[3]];
+    }
+    if (n > size_t(INT_MAX)) return find_binned_scalar(box, n, nbins, starts, ends);
+
+    // The SAH of the planes four at a time, each lane computed as SahEval would.
+    constexpr int kMaxPlanes = (kMaxBins + 3) / 4 * 4;
+    const float inv_area = 1.0f / box.surface_area();
+    const Vec3 ext = box.extent();
+    const F4 ic = splat(opt_.intersect_cost), tc = splat(opt_.traversal_cost), one = splat(1.0f);
+    const F4 bonus_v = splat(opt_.empty_bonus), inv_v = splat(inv_area), two = splat(2.0f);
+    const F4 fbins = splat(static_cast<float>(nbins));
+    const int planes = nbins - 1;
+    Split best;
+    for (int axis = 0; axis < 3; ++axis) {
+      const float lo = box.min[axis], hi = box.max[axis], extent = hi - lo;
+      if (!(extent > 0.0f)) continue;
+      // Plane i lies between bins i-1 and i: a reference whose start bin is below i has
+      // a part below the plane; one whose end bin is at or above i, a part above.
+      alignas(16) int nbs[kMaxPlanes], nas[kMaxPlanes];
+      alignas(16) float costs[kMaxPlanes], poss[kMaxPlanes];
+      int nb = 0, na = static_cast<int>(n);
+      for (int i = 1; i <= planes; ++i) {
+        nb += static_cast<int>(starts[axis][i - 1]);
+        na -= static_cast<int>(ends[axis][i - 1]);
+        nbs[i - 1] = nb;
+        nas[i - 1] = na;
       }
+      for (int i = planes; i % 4 != 0; ++i) nbs[i] = nas[i] = 0;
+      const F4 lo_v = splat(lo), hi_v = splat(hi), extent_v = splat(extent);
+      const F4 e[3] = {splat(ext.x), splat(ext.y), splat(ext.z)};
+      for (int i = 0; i < planes; i += 4) {
+        const F4 fi = {static_cast<float>(i + 1), static_cast<float>(i + 2), static_cast<float>(i + 3),
+                       static_cast<float>(i + 4)};
+        const F4 pos = lo_v + extent_v * fi / fbins;
+        F4 eb[3] = {e[0], e[1], e[2]}, ea[3] = {e[0], e[1], e[2]};
+        eb[axis] = pos - lo_v;
+        ea[axis] = hi_v - pos;
+        F4 area_b = two * (eb[0] * eb[1] + eb[1] * eb[2] + eb[2] * eb[0]);
+        F4 area_a = two * (ea[0] * ea[1] + ea[1] * ea[2] + ea[2] * ea[0]);
+        area_b = lo_v > pos ? zero : area_b;  // an empty child has no area
+        area_a = pos > hi_v ? zero : area_a;
+        const F4 pb = area_b * inv_v, pa = area_a * inv_v;
+        I4 nbi, nai;
+        std::memcpy(&nbi, nbs + i, sizeof nbi);
+        std::memcpy(&nai, nas + i, sizeof nai);
+        const I4 zi = {0, 0, 0, 0};
+        const F4 bonus = (nbi == zi) | (nai == zi) ? bonus_v : zero;
+        const F4 fnb = __builtin_convertvector(nbi, F4), fna = __builtin_convertvector(nai, F4);
+        const F4 cost = tc + ic * (one - bonus) * (pb * fnb + pa * fna);
+        std::memcpy(costs + i, &cost, sizeof cost);
+        std::memcpy(poss + i, &pos, sizeof pos);
+      }
+      for (int i = 0; i < planes; ++i)
+        if (costs[i] < best.cost) best = {axis, poss[i], costs[i], Side::kBelow};
+    }
+    return best;
+  }
+
+  // The plane choice of find_binned, one plane at a time with size_t counts (for counts
+  // beyond the 32-bit lanes).
+  template <size_t kMaxBins>
+  Split find_binned_scalar(const Bounds3& box, size_t n, int nbins, const uint32_t (&starts)[3][kMaxBins],
+                           const uint32_t (&ends)[3][kMaxBins]) const {
+    const SahEval sah(box, opt_);
     Split best;
     for (int axis = 0; axis < 3; ++axis) {
       const float lo = box.min[axis], extent = box.max[axis] - lo;
       if (!(extent > 0.0f)) continue;
-      // Plane i lies between bins i-1 and i: a reference whose start bin is below i has
-      // a part below the plane; one whose end bin is at or above i, a part above.
-      size_t nb = 0, na = refs.size();
+      size_t nb = 0, na = n;
       for (int i = 1; i < nbins; ++i) {
         nb += starts[axis][i - 1];
         na -= ends[axis][i - 1];
         const float pos = lo + extent * static_cast<float>(i) / static_cast<float>(nbins);
-        const float cost = sah(box, axis, pos, nb, na, inv_area);
+        const float cost = sah(axis, pos, nb, na);
         if (cost < best.cost) best = {axis, pos, cost, Side::kBelow};
       }
     }
@@ -183,40 +382,71 @@ class Builder {
 
   // Wald & Havran's sweep over sorted events: at equal positions, ends come before planar
   // events before starts, so the counts at each candidate are exact.
-  Split find_exact(const Bounds3& box, const std::vector<Ref>& refs) const {
-    enum : uint8_t { kEnd = 0, kPlanar = 1, kStart = 2 };
-    struct Event {
-      float pos;
-      uint8_t type;
-      bool operator<(const Event& o) const { return pos < o.pos || (pos == o.pos && type < o.type); }
+  Split find_exact(const Bounds3& box, const Ref* refs, size_t n) const {
+    enum : uint32_t { kEnd = 0, kPlanar = 1, kStart = 2 };
+    // An event is one 64-bit key: the position's bits made to sort as unsigned integers
+    // (±0 alike, as they compare equal), the type, the event's index (keeping the sort
+    // stable, like std::sort's insertion sort of a few events); its position is kept aside.
+    const auto key = [](float pos, uint32_t type, size_t index) {
+      const float canonical = pos + 0.0f;  // -0 → +0
+      uint32_t u;
+      std::memcpy(&u, &canonical, sizeof u);
+      u = (u & 0x80000000u) ? ~u : (u | 0x80000000u);
+      return (uint64_t(u) << 32) | (uint64_t(type) << 30) | uint64_t(index);
     };
-    const float inv_area = 1.0f / box.surface_area();
+    const SahEval sah(box, opt_);
     Split best;
-    thread_local std::vector<Event> events;  // reused: small nodes are many
+    thread_local std::vector<uint64_t> keys;  // reused: small nodes are many
+    thread_local std::vector<float> positions;
+    if (2 * n >= (size_t(1) << 30)) throw Error("too many references for an exact sweep");
+    keys.resize(2 * n);
+    positions.resize(2 * n);
     for (int axis = 0; axis < 3; ++axis) {
-      if (!(box.max[axis] > box.min[axis])) continue;
-      events.clear();
-      for (const Ref& r : refs) {
-        const float lo = r.box.min[axis], hi = r.box.max[axis];
+      const float box_lo = box.min[axis], box_hi = box.max[axis];
+      if (!(box_hi > box_lo)) continue;
+      uint64_t* const ev = keys.data();
+      float* const at = positions.data();
+      size_t m = 0;
+      for (size_t k = 0; k < n; ++k) {
+        const float* const b = &refs[k].box.min.x;
+        const float lo = b[axis], hi = b[3 + axis];
         if (lo == hi) {
-          events.push_back({lo, kPlanar});
+          at[m] = lo;
+          ev[m] = key(lo, kPlanar, m);
+          ++m;
         } else {
-          events.push_back({lo, kStart});
-          events.push_back({hi, kEnd});
+          at[m] = lo;
+          ev[m] = key(lo, kStart, m);
+          ++m;
+          at[m] = hi;
+          ev[m] = key(hi, kEnd, m);
+          ++m;
         }
       }
-      std::sort(events.begin(), events.end());
-      size_t nb = 0, na = refs.size();
-      for (size_t i = 0; i < events.size();) {
-        const float pos = events[i].pos;
+      // Insertion sort for the usual dozen events (the keys are distinct: any sort gives
+      // the same order).
+      if (m > 32) {
+        std::sort(ev, ev + m);
+      } else {
+        for (size_t i = 1; i < m; ++i) {
+          const uint64_t e = ev[i];
+          size_t j = i;
+          for (; j > 0 && e < ev[j - 1]; --j) ev[j] = ev[j - 1];
+          ev[j] = e;
+        }
+      }
+      size_t nb = 0, na = n;
+      for (size_t i = 0; i < m;) {
+        const float pos = at[ev[i] & 0x3FFFFFFFu];
+        const uint64_t group = (ev[i] >> 32) << 2;  // the position's class, type bits clear
         size_t ends = 0, planar = 0, starts = 0;
-        for (; i < events.size() && events[i].pos == pos && events[i].type == kEnd; ++i) ++ends;
-        for (; i < events.size() && events[i].pos == pos && events[i].type == kPlanar; ++i) ++planar;
-        for (; i < events.size() && events[i].pos == pos && events[i].type == kStart; ++i) ++starts;
+        for (; i < m && (ev[i] >> 30) == (group | kEnd); ++i) ++ends;
+        for (; i < m && (ev[i] >> 30) == (group | kPlanar); ++i) ++planar;
+        for (; i < m && (ev[i] >> 30) == (group | kStart); ++i) ++starts;
         na -= planar + ends;
-        if (pos > box.min[axis] && pos < box.max[axis]) {
-          const float cost_below = sah(box, axis, pos, nb + planar, na, inv_area);
-          const float cost_above = sah(box, axis, pos, nb, na + planar, inv_area);
+        if (pos > box_lo && pos < box_hi) {
+          float cost_below, cost_above;
+          sah.planar_pair(axis, pos, nb, na, planar, cost_below, cost_above);
           const float cost = std::min(cost_below, cost_above);
           if (cost < best.cost)
             best = {axis, pos, cost, cost_below <= cost_above ? Side::kBelow : Side::kAbove};
@@ -227,41 +457,46 @@ class Builder {
     return best;
   }
 
-  void make_leaf(Output& out, const Bounds3& box, const std::vector<Ref>& refs, int depth) const {
-    if (refs.size() >= (size_t(1) << 30))
-      throw Error("a kd-tree leaf of " + std::to_string(refs.size()) + " triangles: more than a node can count (2^30)");
-    out.nodes.push_back(zk_make_leaf(static_cast<zk_u32>(out.leaf_primitives.size()), static_cast<zk_u32>(refs.size())));
-    for (const Ref& r : refs) out.leaf_primitives.push_back(r.tri);
+  void make_leaf(Output& out, const Bounds3& box, const Ref* refs, size_t n, int depth) const {
+    if (n >= (size_t(1) << 30))
+      throw Error("a kd-tree leaf of " + std::to_string(n) + " triangles: more than a node can count (2^30)");
+    out.nodes.push_back(zk_make_leaf(static_cast<zk_u32>(out.leaf_primitives.size()), static_cast<zk_u32>(n)));
+    for (size_t i = 0; i < n; ++i) out.leaf_primitives.push_back(refs[i].tri);
     ++out.leaves;
-    if (refs.empty()) ++out.empty_leaves;
+    if (n == 0) ++out.empty_leaves;
     out.depth = std::max(out.depth, depth);
-    out.sah_area_cost += opt_.intersect_cost * static_cast<double>(refs.size()) * box.surface_area();
+    out.sah_area_cost += opt_.intersect_cost * static_cast<double>(n) * box.surface_area();
   }
 
+  // A straddling reference's bounds in both children: a triangle clipped exactly (perfect
+  // splits); a sphere's box cut to the child, or nothing when the sphere does not reach into it.
+  //
   // Clipping rounds: a triangle that touches a child within rounding error of its faces
   // might be clipped away although a ray could still meet it there. Clipping to the box
-  // grown by a few ulps of the scene keeps such slivers (a few more references, no misses).
-  Bounds3 clip_conservative(const Vec3& a, const Vec3& b, const Vec3& c, const Bounds3& box) const {
-    Bounds3 grown = box;
-    grown.min -= Vec3(clip_margin_);
-    grown.max += Vec3(clip_margin_);
-    const Bounds3 clipped = clip_triangle_bounds(a, b, c, grown);
-    return clipped.empty() ? clipped : intersect(clipped, box);
-  }
-
-  // The reference's bounds in a child: a triangle clipped exactly (perfect splits); a sphere's
-  // box cut to the child, or nothing when the sphere does not reach into it.
-  Bounds3 clip_reference(const Ref& r, const Bounds3& child) const {
-    const Bounds3 box = intersect(r.box, child);
-    if (r.tri < mesh_.triangle_count())
-      return clip_conservative(mesh_.vertex(r.tri, 0), mesh_.vertex(r.tri, 1), mesh_.vertex(r.tri, 2), box);
+  // grown by a few ulps of the scene keeps such slivers (a few more references, no misses);
+  // the result is then cut to the child's part of the reference's box.
+  void clip_reference(const Ref& r, const Bounds3& below, const Bounds3& above, Bounds3& bb, Bounds3& ab) const {
+    if (r.tri < mesh_.triangle_count()) {
+      const BoxV rb = to_v(r.box);
+      const BoxV below_box = intersect(rb, to_v(below)), above_box = intersect(rb, to_v(above));
+      const F4 margin = splat(clip_margin_);
+      BoxV bv, av;
+      clip_triangle_pair(tris_[r.tri], {below_box.lo - margin, below_box.hi + margin},
+                         {above_box.lo - margin, above_box.hi + margin}, bv, av);
+      bb = to_bounds(is_empty(bv) ? bv : intersect(bv, below_box));
+      ab = to_bounds(is_empty(av) ? av : intersect(av, above_box));
+      return;
+    }
+    const Bounds3 below_box = intersect(r.box, below), above_box = intersect(r.box, above);
     const Sphere3& s = spheres_[r.tri - mesh_.triangle_count()];
-    const Vec3 nearest = glm::clamp(s.center, child.min, child.max);
     const float reach = s.radius + clip_margin_;
-    return glm::dot(nearest - s.center, nearest - s.center) <= reach * reach ? box : Bounds3{};
+    const Vec3 nb = glm::clamp(s.center, below.min, below.max), na = glm::clamp(s.center, above.min, above.max);
+    bb = glm::dot(nb - s.center, nb - s.center) <= reach * reach ? below_box : Bounds3{};
+    ab = glm::dot(na - s.center, na - s.center) <= reach * reach ? above_box : Bounds3{};
   }
 
   const Mesh& mesh_;
+  const TriVerts* tris_;
   const std::vector<Sphere3>& spheres_;
   const KdBuildOptions& opt_;
   const int max_depth_;
@@ -269,50 +504,148 @@ class Builder {
   const float clip_margin_;
 };
 
+// --- Clipping ------------------------------------------------------------------------------
+// A triangle clipped by 6 planes has at most 9 vertices. The arithmetic is Sutherland–Hodgman's
+// with each intersection computed from the edge's first vertex, x = p + (q - p) · dp / (dp - dq),
+// and its coordinate on the plane's axis set to the plane exactly, whatever the rounding.
+struct Poly {
+  F4 v[16];  // x, y, z, 0
+};
+
+// The clip planes of a box, in the order they are applied: min x, max x, min y, … max z.
+struct Planes {
+  float pos[6];
+  bool cuts[6];  // whether the triangle reaches beyond the plane (else it cuts nothing)
+  Planes(const BoxV& box, const BoxV& whole) {
+    const I4 below = whole.lo < box.lo, above = whole.hi > box.hi;
+    for (int a = 0; a < 3; ++a) {
+      pos[2 * a] = box.lo[a];
+      pos[2 * a + 1] = box.hi[a];
+      cuts[2 * a] = below[a] != 0;
+      cuts[2 * a + 1] = above[a] != 0;
+    }
+  }
+};
+
 // Clips the polygon `in` to the half-space (keep_below ? x[axis] <= pos : x[axis] >= pos).
-int clip_polygon(const Vec3* in, int n, Vec3* out, int axis, float pos, bool keep_below) {
+template <int axis, bool keep_below>
+int clip_polygon(const Poly& in, int n, Poly& out, float pos) {
+  float d[16];
+  bool all_in = true;
+  for (int i = 0; i < n; ++i) {
+    d[i] = keep_below ? pos - in.v[i][axis] : in.v[i][axis] - pos;
+    all_in &= d[i] >= 0.0f;
+  }
+  if (all_in) return -1;  // the polygon lies inside: it would come out as it went in
   int m = 0;
   for (int i = 0; i < n; ++i) {
-    const Vec3& p = in[i];
-    const Vec3& q = in[(i + 1) % n];
-    const float dp = keep_below ? pos - p[axis] : p[axis] - pos;
-    const float dq = keep_below ? pos - q[axis] : q[axis] - pos;
-    if (dp >= 0.0f) out[m++] = p;
+    const int j = i + 1 == n ? 0 : i + 1;
+    const float dp = d[i], dq = d[j];
+    const F4 p = in.v[i];
+    if (dp >= 0.0f) out.v[m++] = p;
     if ((dp > 0.0f && dq < 0.0f) || (dp < 0.0f && dq > 0.0f)) {
-      Vec3 x = p + (q - p) * (dp / (dp - dq));
-      x[axis] = pos;  // exactly on the plane, whatever the rounding
-      out[m++] = x;
+      F4 x = p + (in.v[j] - p) * splat(dp / (dp - dq));
+      x[axis] = pos;  // exactly on the plane
+      out.v[m++] = x;
     }
   }
   return m;
 }
 
+// Returns -1 when the polygon lies inside the plane (then `out` is not written).
+int clip_plane(int k, const Poly& in, int n, Poly& out, float pos) {
+  switch (k) {
+    case 0: return clip_polygon<0, false>(in, n, out, pos);
+    case 1: return clip_polygon<0, true>(in, n, out, pos);
+    case 2: return clip_polygon<1, false>(in, n, out, pos);
+    case 3: return clip_polygon<1, true>(in, n, out, pos);
+    case 4: return clip_polygon<2, false>(in, n, out, pos);
+    default: return clip_polygon<2, true>(in, n, out, pos);
+  }
+}
+
+// Applies planes k_begin … 5 to the polygon in *cur (n vertices), ping-ponging with *next;
+// returns the vertex count, *cur pointing at the result.
+int clip_planes(const Planes& planes, int k_begin, Poly*& cur, Poly*& next, int n) {
+  for (int k = k_begin; k < 6 && n > 0; ++k)
+    if (planes.cuts[k]) {
+      const int m = clip_plane(k, *cur, n, *next, planes.pos[k]);
+      if (m < 0) continue;
+      n = m;
+      std::swap(cur, next);
+    }
+  return n;
+}
+
+// The polygon's bounds (Bounds3::extend vertex by vertex) cut to `box`; empty without vertices.
+BoxV bounds_of(const Poly& poly, int n, const BoxV& box) {
+  if (n <= 0) return empty_box();
+  BoxV r = empty_box();
+  for (int i = 0; i < n; ++i) {
+    const F4 v = poly.v[i];
+    r.lo = v < r.lo ? v : r.lo;
+    r.hi = r.hi < v ? v : r.hi;
+  }
+  return intersect(r, box);
+}
+
+// The triangle as a polygon, and its bounds (Bounds3::extend by a, b, c).
+BoxV start_poly(Poly& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  p.v[0] = F4{a.x, a.y, a.z, 0.0f};
+  p.v[1] = F4{b.x, b.y, b.z, 0.0f};
+  p.v[2] = F4{c.x, c.y, c.z, 0.0f};
+  BoxV whole = empty_box();
+  for (int i = 0; i < 3; ++i) {
+    whole.lo = p.v[i] < whole.lo ? p.v[i] : whole.lo;
+    whole.hi = whole.hi < p.v[i] ? p.v[i] : whole.hi;
+  }
+  return whole;
+}
+
+bool same_bits(float x, float y) {
+  uint32_t a, b;
+  std::memcpy(&a, &x, 4);
+  std::memcpy(&b, &y, 4);
+  return a == b;
+}
+
+// clip_triangle_bounds(t, box1) and (t, box2) at once, as BoxV: the planes the two boxes share
+// before the first that differs are applied once (the children of a split share all
+// planes of the axes before the split axis).
+void clip_triangle_pair(const TriVerts& t, const BoxV& box1, const BoxV& box2, BoxV& r1, BoxV& r2) {
+  Poly buf0, buf1, buf2, buf3;
+  const BoxV whole = start_poly(buf0, t.v[0], t.v[1], t.v[2]);
+  const Planes p1(box1, whole), p2(box2, whole);
+  int shared = 0;
+  while (shared < 6 && same_bits(p1.pos[shared], p2.pos[shared])) ++shared;
+  Poly *cur = &buf0, *next = &buf1;
+  int n = 3;
+  for (int k = 0; k < shared && n > 0; ++k)
+    if (p1.cuts[k]) {
+      const int m = clip_plane(k, *cur, n, *next, p1.pos[k]);
+      if (m < 0) continue;
+      n = m;
+      std::swap(cur, next);
+    }
+  // The second box goes on from a copy of the shared part.
+  Poly *cur2 = &buf2, *next2 = &buf3;
+  for (int i = 0; i < n; ++i) cur2->v[i] = cur->v[i];
+  const int n1 = clip_planes(p1, shared, cur, next, n);
+  const int n2 = clip_planes(p2, shared, cur2, next2, n);
+  r1 = bounds_of(*cur, n1, box1);
+  r2 = bounds_of(*cur2, n2, box2);
+}
+
 }  // namespace
 
 Bounds3 clip_triangle_bounds(const Vec3& a, const Vec3& b, const Vec3& c, const Bounds3& box) {
-  Bounds3 whole;
-  whole.extend(a);
-  whole.extend(b);
-  whole.extend(c);
-  // A triangle clipped by 6 planes has at most 9 vertices. Planes the whole triangle lies
-  // inside of cut nothing (nor from any part of it): skip them.
-  std::array<Vec3, 16> buf0{a, b, c}, buf1{};
-  Vec3* cur = buf0.data();
-  Vec3* next = buf1.data();
-  int n = 3;
-  for (int axis = 0; axis < 3 && n > 0; ++axis) {
-    if (whole.min[axis] < box.min[axis]) {
-      n = clip_polygon(cur, n, next, axis, box.min[axis], false);
-      std::swap(cur, next);
-    }
-    if (n > 0 && whole.max[axis] > box.max[axis]) {
-      n = clip_polygon(cur, n, next, axis, box.max[axis], true);
-      std::swap(cur, next);
-    }
-  }
-  Bounds3 r;
-  for (int i = 0; i < n; ++i) r.extend(cur[i]);
-  return n > 0 ? intersect(r, box) : Bounds3{};
+  // Planes the whole triangle lies inside of cut nothing (nor from any part of it): skipped.
+  Poly buf0, buf1;
+  const BoxV box_v = to_v(box);
+  const Planes planes(box_v, start_poly(buf0, a, b, c));
+  Poly *cur = &buf0, *next = &buf1;
+  const int n = clip_planes(planes, 0, cur, next, 3);
+  return n > 0 ? to_bounds(bounds_of(*cur, n, box_v)) : Bounds3{};
 }
 
 KdTree build_kdtree(const Mesh& mesh, const KdBuildOptions& options) {
@@ -329,14 +662,16 @@ KdTree build_kdtree(const Mesh& mesh, const std::vector<Sphere3>& spheres, const
   // References for every primitive that can be hit: triangles (ids 0 … T-1), spheres (T …).
   std::vector<Ref> refs;
   refs.reserve(mesh.triangle_count() + spheres.size());
+  std::vector<TriVerts> tris(mesh.triangle_count());
   for (size_t i = 0; i < mesh.triangle_count(); ++i) {
     const Vec3 a = mesh.vertex(i, 0), b = mesh.vertex(i, 1), c = mesh.vertex(i, 2);
+    tris[i] = {{a, b, c}};
     if (is_degenerate(a, b, c)) continue;
     Bounds3 box;
     box.extend(a);
     box.extend(b);
     box.extend(c);
-    refs.push_back({static_cast<uint32_t>(i), box});
+    refs.push_back({box, static_cast<uint32_t>(i), 0});
     tree.bounds.extend(box);
   }
   for (size_t i = 0; i < spheres.size(); ++i) {
@@ -345,7 +680,7 @@ KdTree build_kdtree(const Mesh& mesh, const std::vector<Sphere3>& spheres, const
     Bounds3 box;
     box.min = s.center - Vec3(s.radius);
     box.max = s.center + Vec3(s.radius);
-    refs.push_back({static_cast<uint32_t>(mesh.triangle_count() + i), box});
+    refs.push_back({box, static_cast<uint32_t>(mesh.triangle_count() + i), 0});
     tree.bounds.extend(box);
   }
 
@@ -365,7 +700,11 @@ KdTree build_kdtree(const Mesh& mesh, const std::vector<Sphere3>& spheres, const
   const float clip_margin = tree.bounds.empty() ? 0.0f : 4e-7f * std::max({magnitude.x, magnitude.y, magnitude.z});
 
   Output out;
-  Builder(mesh, spheres, options, max_depth, parallel_depth, clip_margin).build(out, tree.bounds, std::move(refs), 0, 0);
+  {
+    Scratch scratch;
+    Builder(mesh, tris.data(), spheres, options, max_depth, parallel_depth, clip_margin)
+        .build(out, scratch, tree.bounds, refs.data(), refs.size(), 0, 0);
+  }
   ZK_ASSERT(out.depth <= ZK_KD_MAX_DEPTH, "kd-tree deeper than the device traversal stack");
   // The 8-byte node keeps child indices and leaf counts in 30 bits, leaf offsets in 32.
   if (out.nodes.size() >= (size_t(1) << 30) || out.leaf_primitives.size() >= (size_t(1) << 32))
