@@ -23,12 +23,18 @@ std::vector<DevLight> flatten_lights(const std::vector<Light>& lights, const std
     d.color = f4(l.color, ZK_AS_FLOAT(static_cast<zk_u32>(std::max(0, l.samples))));
     d.edge_u = f4(l.edge_u);
     d.edge_v = f4(l.edge_v);
-    if (l.type == LightType::kPoint) {
-      d.position = f4(l.position, ZK_AS_FLOAT(ZK_LIGHT_POINT));
-    } else if (l.type == LightType::kRectangle) {
-      d.position = f4(l.position, ZK_AS_FLOAT(ZK_LIGHT_RECTANGLE));
-    } else {
-      throw InputError(source, "light '" + l.name + "': sphere and disk lights are not rendered yet");
+    switch (l.type) {
+      case LightType::kPoint: d.position = f4(l.position, ZK_AS_FLOAT(ZK_LIGHT_POINT)); break;
+      case LightType::kRectangle: d.position = f4(l.position, ZK_AS_FLOAT(ZK_LIGHT_RECTANGLE)); break;
+      case LightType::kSphere:
+        d.position = f4(l.position, ZK_AS_FLOAT(ZK_LIGHT_SPHERE));
+        d.edge_u = f4(Vec3(0.0f), l.radius);
+        break;
+      case LightType::kDisk:
+        if (!(glm::length(l.normal) > 0.0f)) throw InputError(source, "light '" + l.name + "': a disk needs a normal");
+        d.position = f4(l.position, ZK_AS_FLOAT(ZK_LIGHT_DISK));
+        d.edge_u = f4(glm::normalize(l.normal), l.radius);
+        break;
     }
     out.push_back(d);
   }

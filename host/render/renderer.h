@@ -9,7 +9,8 @@
 // Direct light from point and rectangle lights with hard/soft shadows, the ambient term,
 // textured materials, anti-aliasing; mirror, glossy (at the camera ray's hit) and refracted
 // rays with absorption, to the maximum depth: each depth's rays are one path queue, traced
-// and shaded in turn. Sphere and disk lights are not rendered yet.
+// and shaded in turn. Area lights (rectangle, sphere, disk) are sampled uniformly over their
+// surface; a rectangle and a disk light one side only.
 #pragma once
 
 #include <array>

@@ -180,12 +180,14 @@ typedef struct DevKdInfo {
  * ------------------------------------------------------------------------------------- */
 #define ZK_LIGHT_POINT 0u
 #define ZK_LIGHT_RECTANGLE 1u
+#define ZK_LIGHT_SPHERE 2u
+#define ZK_LIGHT_DISK 3u
 
 typedef struct DevLight {
-  zk_f4 position; /* offset  0: point, or the rectangle's centre; w = kind (ZK_LIGHT_*, uint bits) */
-  zk_f4 color;    /* offset 16: emitted RGB (E of DESIGN §5); w = samples (uint bits) */
-  zk_f4 edge_u;   /* offset 32: rectangle edge vectors (full length); w = pad */
-  zk_f4 edge_v;   /* offset 48 */
+  zk_f4 position; /* offset  0: point, or the centre of the rectangle, sphere or disk; w = kind (ZK_LIGHT_*, uint bits) */
+  zk_f4 color;    /* offset 16: emitted RGB (E of DESIGN §5); w = samples (uint bits; 0: the frame's) */
+  zk_f4 edge_u;   /* offset 32: rectangle: an edge (full length) | disk: the unit normal of its lit side; w = radius */
+  zk_f4 edge_v;   /* offset 48: rectangle: the other edge; w = pad */
 } DevLight;       /* total: 64 bytes */
 
 /* Everything a frame's stages share, passed by value. */

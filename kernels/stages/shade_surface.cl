@@ -86,15 +86,28 @@ __kernel void shade_surface(uint count, __global const DevRay* rays, __global co
     uint samples = as_uint(light.color.w);
     if (kind == ZK_LIGHT_POINT) samples = 1u;
     else if (samples == 0u) samples = frame.area_samples;
-    const float3 facing = cross(light.edge_u.xyz, light.edge_v.xyz); /* a rectangle lights this side */
+    /* The side a rectangle (edge_u × edge_v) or a disk (its normal) lights; a disk's plane. */
+    const float3 facing = kind == ZK_LIGHT_DISK ? light.edge_u.xyz : cross(light.edge_u.xyz, light.edge_v.xyz);
+    const float radius = light.edge_u.w;
+    const float3 helper = fabs(facing.x) > 0.5f ? (float3)(0.0f, 1.0f, 0.0f) : (float3)(1.0f, 0.0f, 0.0f);
+    const float3 disk_u = kind == ZK_LIGHT_DISK ? normalize(cross(facing, helper)) : (float3)(0.0f);
+    const float3 disk_v = cross(facing, disk_u);
     for (uint s = 0; s < samples; ++s) {
       float3 target = light.position.xyz;
-      if (kind == ZK_LIGHT_RECTANGLE) {
+      if (kind != ZK_LIGHT_POINT) {
         const uint purpose = ZK_RNG_LIGHT + 2u * (l * 4096u + s);
         const float a = zk_random(frame.seed, path.pixel, path.sample, path.address, purpose);
         const float b = zk_random(frame.seed, path.pixel, path.sample, path.address, purpose + 1u);
-        target += (a - 0.5f) * light.edge_u.xyz + (b - 0.5f) * light.edge_v.xyz;
-        if (!(dot(facing, origin - target) > 0.0f)) continue;
+        if (kind == ZK_LIGHT_RECTANGLE) {
+          target += (a - 0.5f) * light.edge_u.xyz + (b - 0.5f) * light.edge_v.xyz;
+        } else if (kind == ZK_LIGHT_SPHERE) { /* uniform on the sphere's surface */
+          const float z = 1.0f - 2.0f * a, r = sqrt(max(0.0f, 1.0f - z * z)), phi = 6.28318530718f * b;
+          target += radius * (float3)(r * cos(phi), r * sin(phi), z);
+        } else { /* uniform on the disk */
+          const float r = radius * sqrt(a), phi = 6.28318530718f * b;
+          target += r * cos(phi) * disk_u + r * sin(phi) * disk_v;
+        }
+        if (kind != ZK_LIGHT_SPHERE && !(dot(facing, origin - target) > 0.0f)) continue;
       }
       const float3 to_light = target - origin;
       const float3 c = weight * zk_phong(ns, v, normalize(to_light), light.color.xyz, kd_c, ks, shininess) /

@@ -1,6 +1,7 @@
 // The renderer against DESIGN §5's formula evaluated on the host in double precision.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -182,41 +183,52 @@ TEST_CASE("renderer: the same image bit for bit, twice and whatever the tile siz
   CHECK(std::memcmp(a.data(), d.data(), a.size() * sizeof(float)) != 0);
 }
 
-TEST_CASE("renderer: a rectangle light with nothing in the way lights the floor with every sample", "[cl]") {
-  // Without occluders, each of the S samples is unoccluded: the pixel is the mean of the
-  // formula over the S sample points. Its unoccluded fraction is exactly 1: compared with the
-  // same light's samples computed from the formula, the image differs only by the sampling.
-  Scene scene;
-  scene.materials.push_back(phong_material({1, 1, 1}, 1.0f, 0.0f, 1.0f));
-  scene.meshes.push_back(floor_quad(2.0f, 1));
-  Light area;
-  area.type = LightType::kRectangle;
-  area.position = {0, 2, 0};
-  area.edge_u = {0.01f, 0, 0};  // tiny: every sample is within 0.7 % of the centre
-  area.edge_v = {0, 0, 0.01f};
-  area.samples = 16;
-  area.color = {1.0f, 1.0f, 1.0f};
-  scene.lights.push_back(area);
-  scene.camera.position = {0, 5, 0.001f};
-  scene.camera.forward = {0, -1, 0};
-  scene.camera.up = {0, 0, -1};
-  RenderSettings s;
-  s.width = s.height = 32;
-  s.ambient = Vec3(0.0f);
-  const std::vector<float> rgb = Renderer(test_cl_context(), scene).render(s);
-  const DVec3 o(scene.camera.position);
-  size_t checked = 0;
-  for (int y = 0; y < s.height; ++y)
-    for (int x = 0; x < s.width; ++x) {
-      const DVec3 d = ray_direction(scene.camera, s.width, s.height, x, y);
-      const DVec3 p = o + (-o.y / d.y) * d;
-      if (std::fabs(p.x) > 1.9 || std::fabs(p.z) > 1.9) continue;
-      const double expect = glm::dot(DVec3(0, 1, 0), glm::normalize(DVec3(0, 2, 0) - p));  // E · N·L
-      CAPTURE(x, y);
-      CHECK(pixel(rgb, s.width, x, y).x == Approx(expect).margin(2e-3));
-      ++checked;
+TEST_CASE("renderer: area lights with nothing in the way light the floor with every sample", "[cl]") {
+  // Without occluders every sample reaches the floor. Lights 0.01 across, 2 above: each sample
+  // point is within 0.5 % of the centre, so the pixel is E·N·L towards the centre to 2e-3.
+  for (const LightType type : {LightType::kRectangle, LightType::kSphere, LightType::kDisk}) {
+    Scene scene;
+    scene.materials.push_back(phong_material({1, 1, 1}, 1.0f, 0.0f, 1.0f));
+    scene.meshes.push_back(floor_quad(2.0f, 1));
+    Light area;
+    area.type = type;
+    area.position = {0, 2, 0};
+    area.edge_u = {0.01f, 0, 0};
+    area.edge_v = {0, 0, 0.01f};  // edge_u × edge_v = -y: it lights downwards
+    area.radius = 0.005f;
+    area.normal = {0, -1, 0};
+    area.samples = 16;
+    scene.lights.push_back(area);
+    scene.camera.position = {0, 5, 0.001f};
+    scene.camera.forward = {0, -1, 0};
+    scene.camera.up = {0, 0, -1};
+    RenderSettings s;
+    s.width = s.height = 32;
+    s.ambient = Vec3(0.0f);
+    RenderStats stats;
+    const std::vector<float> rgb = Renderer(test_cl_context(), scene).render(s, &stats);
+    const DVec3 o(scene.camera.position);
+    size_t checked = 0;
+    for (int y = 0; y < s.height; ++y)
+      for (int x = 0; x < s.width; ++x) {
+        const DVec3 d = ray_direction(scene.camera, s.width, s.height, x, y);
+        const DVec3 p = o + (-o.y / d.y) * d;
+        if (std::fabs(p.x) > 1.9 || std::fabs(p.z) > 1.9) continue;
+        const double expect = glm::dot(DVec3(0, 1, 0), glm::normalize(DVec3(0, 2, 0) - p));  // E · N·L
+        CAPTURE(static_cast<int>(type), x, y);
+        CHECK(pixel(rgb, s.width, x, y).x == Approx(expect).margin(2e-3));
+        ++checked;
+      }
+    CHECK(checked > 500);
+    CHECK(stats.shadow_rays >= 16 * checked);  // 16 samples per lit point
+    // Turned away (a rectangle and a disk light one side), the floor gets nothing.
+    if (type != LightType::kSphere) {
+      scene.lights[0].edge_v = {0, 0, -0.01f};
+      scene.lights[0].normal = {0, 1, 0};
+      const std::vector<float> dark = Renderer(test_cl_context(), scene).render(s);
+      CHECK(*std::max_element(dark.begin(), dark.end()) == 0.0f);
     }
-  CHECK(checked > 500);
+  }
 }
 
 namespace {
