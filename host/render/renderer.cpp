@@ -12,7 +12,7 @@ namespace zrak {
 namespace {
 
 // Camera rays per batch at most; fewer when the shadow queue would not fit the budget.
-constexpr size_t kMaxBatchRays = size_t(1) << 20;
+constexpr size_t kMaxBatchRays = size_t(1) << 18;  // a 1024² frame in 4 batches: a moving progress bar
 
 zk_f4 f4(const Vec3& v, float w = 0.0f) { return {v.x, v.y, v.z, w}; }
 
@@ -103,7 +103,8 @@ Renderer::Renderer(ClContext& cl, const Scene& scene)
   lights_.upload(cl_, light_records_);
 }
 
-std::vector<float> Renderer::render(const RenderSettings& settings, RenderStats* stats_out) {
+std::vector<float> Renderer::render(const RenderSettings& settings, RenderStats* stats_out,
+                                    const std::function<void(double)>& progress) {
   const auto t0 = std::chrono::steady_clock::now();
   const int width = settings.width, height = settings.height;
   ZK_ASSERT(width > 0 && height > 0 && settings.samples_per_pixel > 0 && settings.tile_size > 0, "render settings");
@@ -132,6 +133,8 @@ std::vector<float> Renderer::render(const RenderSettings& settings, RenderStats*
   frame.max_depth = static_cast<zk_u32>(std::max(0, settings.max_depth));
   frame.glossy_samples = static_cast<zk_u32>(std::max(1, settings.glossy_samples));
   frame.min_weight = settings.min_weight;
+  frame.first_sample = static_cast<zk_u32>(std::max(0, settings.first_sample));
+  frame.jitter = settings.jitter || spp > 1 || settings.first_sample > 0 ? 1u : 0u;
 
   // Shadow rays a path ray may spawn: one per point light, its samples per area light.
   size_t shadows_per_ray = 0;
@@ -210,6 +213,7 @@ std::vector<float> Renderer::render(const RenderSettings& settings, RenderStats*
       cur = next;
     }
     ++stats.batches;
+    if (progress) progress(static_cast<double>(first + n) / static_cast<double>(total));
   }
   resolve_.set_args(static_cast<zk_u32>(pixels), sums_, frame, image_);
   resolve_.run(cl_, pixels, 64, timed(Stage::kResolve));

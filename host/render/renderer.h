@@ -14,6 +14,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -45,8 +46,10 @@ class Renderer {
  public:
   Renderer(ClContext& cl, const Scene& scene);
 
-  // Linear RGB, rows top to bottom, width × height of `settings`.
-  std::vector<float> render(const RenderSettings& settings, RenderStats* stats = nullptr);
+  // Linear RGB, rows top to bottom, width × height of `settings`. `progress`, when given, is
+  // called after every batch with the fraction of camera rays done.
+  std::vector<float> render(const RenderSettings& settings, RenderStats* stats = nullptr,
+                            const std::function<void(double)>& progress = {});
 
   const KdBuildStats& tree_stats() const { return tree_.stats; }
 

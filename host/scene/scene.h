@@ -118,6 +118,8 @@ struct RenderSettings {
   Vec3 ambient{0.05f};
   Vec3 background{0.0f};
   uint32_t seed = 0;
+  int first_sample = 0;          // progressive rendering: this frame draws samples first_sample …
+  bool jitter = false;           // jitter even one sample per pixel (always with more than one)
 };
 
 struct Scene {

@@ -209,8 +209,12 @@ typedef struct DevFrame {
   zk_u32 max_depth;        /* offset 128: reflections/refractions after the camera ray */
   zk_u32 glossy_samples;   /* offset 132: rays in a glossy cone (at the camera ray's hit; deeper: 1) */
   zk_f32 min_weight;       /* offset 136: a ray whose weight falls below this is not traced */
-  zk_u32 pad0;             /* offset 140 */
-} DevFrame;                /* total: 144 bytes */
+  zk_u32 first_sample;     /* offset 140: index of this frame's first sample (progressive rendering) */
+  zk_u32 jitter;           /* offset 144: 1: samples jittered inside the pixel; 0: through its centre */
+  zk_u32 pad0;             /* offset 148 */
+  zk_u32 pad1;             /* offset 152 */
+  zk_u32 pad2;             /* offset 156 */
+} DevFrame;                /* total: 160 bytes */
 
 /* A camera (later: reflected, refracted) ray's state beside its DevRay in the path queue. */
 typedef struct DevPathState {
@@ -287,7 +291,7 @@ typedef struct DevShadowInfo {
   F(DevLight, color, 16)            \
   F(DevLight, edge_u, 32)           \
   F(DevLight, edge_v, 48)           \
-  S(DevFrame, 144, 16)              \
+  S(DevFrame, 160, 16)              \
   F(DevFrame, eye, 0)               \
   F(DevFrame, forward, 16)          \
   F(DevFrame, right, 32)            \
@@ -305,7 +309,11 @@ typedef struct DevShadowInfo {
   F(DevFrame, max_depth, 128)       \
   F(DevFrame, glossy_samples, 132)  \
   F(DevFrame, min_weight, 136)      \
-  F(DevFrame, pad0, 140)            \
+  F(DevFrame, first_sample, 140)    \
+  F(DevFrame, jitter, 144)          \
+  F(DevFrame, pad0, 148)            \
+  F(DevFrame, pad1, 152)            \
+  F(DevFrame, pad2, 156)            \
   S(DevPathState, 48, 16)           \
   F(DevPathState, weight, 0)        \
   F(DevPathState, absorption, 16)   \

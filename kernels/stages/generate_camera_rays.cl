@@ -1,18 +1,19 @@
 /* generate_camera_rays — one ray per (pixel, sample) of a batch.
  * Reads:  pixel_order[first_pixel …] (pixel indices in tile order), the frame's camera.
- * Writes: rays[count], paths[count] (weight 1, depth 0). Ray i is sample i % spp of pixel
- *         pixel_order[first_pixel + i / spp]; with one sample it passes through the pixel's
- *         centre, with more it is jittered inside the pixel (anti-aliasing).
+ * Writes: rays[count], paths[count] (weight 1, depth 0). Ray i is sample first_sample + i % spp
+ *         of pixel pixel_order[first_pixel + i / spp]; without jitter it passes through the
+ *         pixel's centre, with it sample k lands where (seed, pixel, k) say, so frames of
+ *         samples k … k + n - 1 add up to one frame of them all (anti-aliasing).
  * Next stage: intersect_closest. */
 __kernel void generate_camera_rays(__global const uint* pixel_order, uint first_pixel, uint count, DevFrame frame,
                                    __global DevRay* rays, __global DevPathState* paths) {
   const uint i = get_global_id(0);
   if (i >= count) return;
   const uint pixel = pixel_order[first_pixel + i / frame.spp];
-  const uint sample = i % frame.spp;
+  const uint sample = frame.first_sample + i % frame.spp;
   const uint x = pixel % frame.width, y = pixel / frame.width;
   float jx = 0.5f, jy = 0.5f;
-  if (frame.spp > 1) {
+  if (frame.jitter) {
     jx = zk_random(frame.seed, pixel, sample, 1u, ZK_RNG_JITTER_X);
     jy = zk_random(frame.seed, pixel, sample, 1u, ZK_RNG_JITTER_Y);
   }

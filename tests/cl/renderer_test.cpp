@@ -393,3 +393,37 @@ TEST_CASE("renderer: glossy reflection of a tiny angle is the mirror; wider angl
   CHECK(differ > 1.0);                                     // the wide cone does blur
   CHECK(sum_wide == Approx(sum_mirror).epsilon(0.1));      // but adds no energy
 }
+
+TEST_CASE("renderer: N jittered samples are the mean of the N one-sample images with the same seeds", "[cl]") {
+  Scene scene;
+  scene.materials.push_back(phong_material({0.8f, 0.6f, 0.4f}, 0.9f, 0.4f, 25.0f));
+  scene.spheres.push_back({"ball", "", Vec3(0.0f), 1.0f, 1});
+  scene.spheres.push_back({"small", "", Vec3(1.2f, 0.8f, 0.5f), 0.3f, 1});
+  Light light;
+  light.position = {3, 3, 3};
+  scene.lights.push_back(light);
+  RenderSettings s;
+  s.width = s.height = 24;
+  s.seed = 11;
+  s.samples_per_pixel = 4;
+  Renderer renderer(test_cl_context(), scene);
+  const std::vector<float> all = renderer.render(s);
+  std::vector<double> mean(all.size(), 0.0);
+  s.samples_per_pixel = 1;
+  s.jitter = true;  // sample 0 jittered as in the four-sample frame
+  for (int k = 0; k < 4; ++k) {
+    s.first_sample = k;
+    const std::vector<float> one = renderer.render(s);
+    for (size_t i = 0; i < one.size(); ++i) mean[i] += 0.25 * one[i];
+  }
+  size_t edges = 0;  // pixels whose samples disagree: the anti-aliased outline
+  for (size_t i = 0; i < all.size(); ++i) {
+    CAPTURE(i);
+    CHECK(all[i] == Approx(mean[i]).margin(1e-6));  // the fixed-point sums round each sample to 2^-24
+  }
+  s.first_sample = 0;
+  s.jitter = false;
+  const std::vector<float> centre = renderer.render(s);  // one sample, through the pixel centres
+  for (size_t i = 0; i < all.size(); ++i) edges += std::fabs(centre[i] - all[i]) > 0.05f;
+  CHECK(edges > 20);
+}

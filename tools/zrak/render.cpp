@@ -2,6 +2,9 @@
 // (host/render/preview.h) with --preview; a summary of rays and per-stage times at the end.
 #include <chrono>
 #include <cstdio>
+#include <string>
+
+#include <unistd.h>
 
 #include "host/cl/context.h"
 #include "host/core/file_io.h"
@@ -46,7 +49,15 @@ int run_render(const RenderOptions& o) {
   Renderer renderer(cl, scene);
   const auto t2 = Clock::now();
   RenderStats stats;
-  const std::vector<float> rgb = renderer.render(settings, &stats);
+  // A progress bar on a terminal (stderr), nothing when it is a file or a pipe.
+  const bool terminal = isatty(STDERR_FILENO) != 0;
+  const std::vector<float> rgb = renderer.render(settings, &stats, [&](double done) {
+    if (!terminal) return;
+    const int filled = static_cast<int>(done * 40.0 + 0.5);
+    std::fprintf(stderr, "\r  [%s%s] %3.0f%%", std::string(filled, '#').c_str(), std::string(40 - filled, ' ').c_str(),
+                 done * 100.0);
+    if (done >= 1.0) std::fprintf(stderr, "\n");
+  });
   write_image(o.out, settings.width, settings.height, rgb);
   const auto t3 = Clock::now();
 
