@@ -72,10 +72,10 @@ __kernel void shade_surface(uint count, __global const DevRay* rays, __global co
   if (dot(ns, d) > 0.0f) ns = -ns;
   const float3 v = -normalize(d);
 
-  const DevMaterial m = materials[prim_material[hit.id]];
-  const float3 kd_c = zk_material_scalar(m.kd, textures, texels, uv) * zk_material_rgb(m.color, textures, texels, uv);
-  const float ks = zk_material_scalar(m.ks, textures, texels, uv);
-  const float shininess = zk_material_scalar(m.shininess, textures, texels, uv);
+  __global const DevMaterial* m = materials + prim_material[hit.id];  /* read fields, not 432 bytes */
+  const float3 kd_c = zk_material_scalar(m->kd, textures, texels, uv) * zk_material_rgb(m->color, textures, texels, uv);
+  const float ks = zk_material_scalar(m->ks, textures, texels, uv);
+  const float shininess = zk_material_scalar(m->shininess, textures, texels, uv);
   zk_add_to_pixel(sums, path.pixel, weight * frame.ambient.xyz * kd_c);
 
   /* Shadow rays leave from just above the surface, on the side the ray came from. */
@@ -126,8 +126,8 @@ __kernel void shade_surface(uint count, __global const DevRay* rays, __global co
 
   /* Reflection and refraction rays. */
   if (path.depth >= frame.max_depth) return;
-  const float kr = zk_material_scalar(m.kr, textures, texels, uv);
-  const float kt = zk_material_scalar(m.kt, textures, texels, uv);
+  const float kr = zk_material_scalar(m->kr, textures, texels, uv);
+  const float kt = zk_material_scalar(m->kt, textures, texels, uv);
   if (!(kr > 0.0f) && !(kt > 0.0f)) return;
   const float3 dn = normalize(d);
   const float cosi = -dot(dn, ns);
@@ -135,7 +135,7 @@ __kernel void shade_surface(uint count, __global const DevRay* rays, __global co
   float3 refract_weight = weight * kt;
   float3 refracted = (float3)(0.0f);
   if (kt > 0.0f) {
-    const float ior = zk_material_scalar(m.ior, textures, texels, uv);
+    const float ior = zk_material_scalar(m->ior, textures, texels, uv);
     const float eta = entering ? 1.0f / ior : ior;
     const float k = 1.0f - eta * eta * (1.0f - cosi * cosi);
     if (k < 0.0f) { /* total internal reflection */
@@ -147,7 +147,7 @@ __kernel void shade_surface(uint count, __global const DevRay* rays, __global co
   }
   const float3 mirror = dn + 2.0f * cosi * ns;
   if (max(reflect_weight.x, max(reflect_weight.y, reflect_weight.z)) >= frame.min_weight) {
-    const float gloss = zk_material_scalar(m.gloss, textures, texels, uv);
+    const float gloss = zk_material_scalar(m->gloss, textures, texels, uv);
     const uint rays_out = gloss > 0.0f && path.depth == 0u ? max(1u, frame.glossy_samples) : 1u;
     const float3 w = reflect_weight / (float)rays_out;
     /* An orthonormal frame around the mirror direction, for the glossy cone. */
@@ -185,7 +185,7 @@ __kernel void shade_surface(uint count, __global const DevRay* rays, __global co
     nr.dir_tmax = (float4)(refracted, INFINITY);
     DevPathState np = path;
     np.weight = (float4)(refract_weight, 0.0f);
-    np.absorption = entering ? (float4)(zk_material_rgb(m.absorption, textures, texels, uv), 0.0f) : (float4)(0.0f);
+    np.absorption = entering ? (float4)(zk_material_rgb(m->absorption, textures, texels, uv), 0.0f) : (float4)(0.0f);
     np.depth = path.depth + 1u;
     np.address = zk_child_address(path.address, 2u);
     next_rays[slot] = nr;
