@@ -12,10 +12,10 @@ build: deps
 	@test -f $(BUILD)/build.ninja || cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release
 	@cmake --build $(BUILD) -j $(JOBS)
 
-# Ray-cast the Stanford bunny (N·V shading) into out/bunny.png.
+# Render the showcase scene (scenes/showcase/showcase.json) into out/showcase.png.
 demo: build
 	@mkdir -p out
-	@$(BUILD)/tools/zrak/zrak render scenes/bunny/bun_zipper.ply -o out/bunny.png --size 1024x1024
+	@$(BUILD)/tools/zrak/zrak render scenes/showcase/showcase.json -o out/showcase.png
 
 test: build
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS)

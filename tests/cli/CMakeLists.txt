@@ -82,3 +82,8 @@ add_test(NAME "cli: render --preview" COMMAND ${ZRAK_BIN} render ${PROJECT_SOURC
 set_tests_properties("cli: render --preview" PROPERTIES
   ENVIRONMENT "ZRAK_CACHE_DIR=${CMAKE_BINARY_DIR}/test-kernel-cache"
   PASS_REGULAR_EXPRESSION "--preview: .*64x64, [0-9]+ of 4096 rays hit")
+add_test(NAME "cli: render the showcase" COMMAND ${ZRAK_BIN} render ${PROJECT_SOURCE_DIR}/scenes/showcase/showcase.json
+  -o ${CMAKE_CURRENT_BINARY_DIR}/showcase.png --size 48x48 --spp 1 --area-samples 2)
+set_tests_properties("cli: render the showcase" PROPERTIES
+  ENVIRONMENT "ZRAK_CACHE_DIR=${CMAKE_BINARY_DIR}/test-kernel-cache"
+  PASS_REGULAR_EXPRESSION "showcase.png, 48x48, 1 spp.*rays: 2304 camera, [0-9]+ reflected/refracted")
