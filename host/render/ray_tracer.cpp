@@ -45,25 +45,28 @@ double RayTracer::run_occluded() {
   return run(any_kernel_);
 }
 
-double RayTracer::run(const Kernel& kernel) const {
+void RayTracer::launch(const Kernel& kernel, zk_u32 count, cl_event* done) const {
   // One work item per packet; small work groups keep both kinds of device busy (a CPU
   // driver spreads groups over its cores, a GPU needs many warps).
-  const size_t items = (ray_count_ + packet_width_ - 1) / packet_width_;
+  kernel.run(cl_, (count + packet_width_ - 1) / packet_width_, packet_width_ > 1 ? 8 : 64, done);
+}
+
+double RayTracer::run(const Kernel& kernel) const {
   const auto t0 = std::chrono::steady_clock::now();
-  kernel.run(cl_, items, packet_width_ > 1 ? 8 : 64);
+  launch(kernel, ray_count_, nullptr);
   cl_.finish();
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 void RayTracer::enqueue_closest(const ClBuffer<DevRay>& rays, zk_u32 count, ClBuffer<DevHit>& hits, cl_event* done) {
   closest_kernel_.set_args(rays, hits, count, nodes_, leaf_primitives_, info_);
-  closest_kernel_.run(cl_, (count + packet_width_ - 1) / packet_width_, packet_width_ > 1 ? 8 : 64, done);
+  launch(closest_kernel_, count, done);
 }
 
 void RayTracer::enqueue_occluded(const ClBuffer<DevRay>& rays, zk_u32 count, ClBuffer<zk_u32>& occluded,
                                  cl_event* done) {
   any_kernel_.set_args(rays, occluded, count, nodes_, leaf_primitives_, info_);
-  any_kernel_.run(cl_, (count + packet_width_ - 1) / packet_width_, packet_width_ > 1 ? 8 : 64, done);
+  launch(any_kernel_, count, done);
 }
 
 std::vector<DevHit> RayTracer::download_hits() { return hits_.download(cl_); }

@@ -59,6 +59,7 @@ class RayTracer {
   zk_u32 ray_count_ = 0;
 
   double run(const Kernel& kernel) const;  // seconds from enqueue to finish
+  void launch(const Kernel& kernel, zk_u32 count, cl_event* done) const;
 };
 
 }  // namespace zrak

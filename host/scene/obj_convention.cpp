@@ -266,7 +266,6 @@ Scene load_obj_convention(const std::string& path) {
         light.edge_u = shape.edge_u;
         light.edge_v = shape.edge_v;
         light.normal = shape.normal;
-        light.samples = 0;  // follows RenderSettings::area_light_samples
         break;
       }
       case Kind::kSphereLight: {
@@ -274,7 +273,6 @@ Scene load_obj_convention(const std::string& path) {
         light.type = LightType::kSphere;
         light.position = bounds.center();
         light.radius = 0.5f * std::max({e.x, e.y, e.z});
-        light.samples = 0;  // follows RenderSettings::area_light_samples
         if (!(light.radius > 0.0f))
           throw InputError(path, "sphere light '" + o.name + "' has radius 0");
         break;
@@ -285,13 +283,13 @@ Scene load_obj_convention(const std::string& path) {
         light.position = shape.position;
         light.normal = shape.normal;
         light.radius = shape.radius;
-        light.samples = 0;  // follows RenderSettings::area_light_samples
         if (!(light.radius > 0.0f))
           throw InputError(path, "circle light '" + o.name + "' has radius 0");
         break;
       }
       case Kind::kNone: break;
     }
+    if (light.type != LightType::kPoint) light.samples = 0;  // follows RenderSettings::area_light_samples
     scene.lights.push_back(light);
   }
   if (!ignored.empty()) {

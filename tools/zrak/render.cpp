@@ -59,7 +59,6 @@ int run_render(const RenderOptions& o) {
     if (done >= 1.0) std::fprintf(stderr, "\n");
   });
   write_image(o.out, settings.width, settings.height, rgb);
-  const auto t3 = Clock::now();
 
   const double device_ms = [&] {
     double sum = 0;
@@ -77,7 +76,6 @@ int run_render(const RenderOptions& o) {
               device_ms > 0 ? rays / device_ms * 1e-3 : 0.0, device_ms);
   for (int s = 0; s < kStageCount; ++s)
     std::printf("    %-22s %9.2f ms\n", stage_name(static_cast<Stage>(s)), stats.stage_ms[s]);
-  (void)t3;
   return 0;
 }
 

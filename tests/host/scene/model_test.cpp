@@ -10,6 +10,7 @@
 #include "host/core/image_io.h"
 #include "host/scene/model.h"
 #include "tests/support/input_error.h"
+#include "tests/support/gltf_triangle.h"
 #include "tests/support/temp_dir.h"
 
 
@@ -237,12 +238,8 @@ TEST_CASE("glTF 2.0: BoxAnimated's static geometry and metallic-roughness mappin
 TEST_CASE("glTF 2.0: metallic and roughness factors of a written file", "[scene]") {
   zrak::test::TempDir dir;
   // One triangle, positions as base64 (three float32 vec3: (0,0,0), (1,0,0), (0,1,0)).
-  write_text(dir.file("t.gltf"), R"({
-    "asset": {"version": "2.0"},
-    "buffers": [{"byteLength": 36, "uri": "data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA"}],
-    "bufferViews": [{"buffer": 0, "byteLength": 36}],
-    "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
-                   "min": [0, 0, 0], "max": [1, 1, 0]}],
+  write_text(dir.file("t.gltf"), std::string(R"({
+    "asset": {"version": "2.0"},)") + zrak::test::kGltfTriangleBuffers + R"(
     "materials": [{"name": "metal", "pbrMetallicRoughness": {"baseColorFactor": [0.9, 0.6, 0.3, 1],
                    "metallicFactor": 0.75, "roughnessFactor": 0.5}}],
     "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "material": 0}]}],

@@ -8,6 +8,7 @@
 
 #include "host/scene/obj_convention.h"
 #include "tests/support/input_error.h"
+#include "tests/support/gltf_triangle.h"
 #include "tests/support/temp_dir.h"
 
 namespace {
@@ -233,12 +234,8 @@ TEST_CASE("OBJ convention: degenerate lights are InputErrors naming the object",
 TEST_CASE("OBJ convention: node names and transforms of another format (glTF) are honoured", "[scene]") {
   zrak::test::TempDir dir;
   // One triangle (0,0,0) (1,0,0) (0,1,0), used by two named nodes with transforms.
-  write_text(dir.file("t.gltf"), R"({
-    "asset": {"version": "2.0"},
-    "buffers": [{"byteLength": 36, "uri": "data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA"}],
-    "bufferViews": [{"buffer": 0, "byteLength": 36}],
-    "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
-                   "min": [0, 0, 0], "max": [1, 1, 0]}],
+  write_text(dir.file("t.gltf"), std::string(R"({
+    "asset": {"version": "2.0"},)") + zrak::test::kGltfTriangleBuffers + R"(
     "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
     "nodes": [{"name": "boxOBJ3D", "mesh": 0, "translation": [1, 2, 3], "scale": [2, 2, 2]},
               {"name": "lampPointLight", "mesh": 0, "translation": [0, 10, 0]}],
