@@ -58,7 +58,7 @@ class ClBuffer {
     // OpenCL forbids empty buffers; one element stands in for none.
     const size_t bytes = (count > 0 ? count : 1) * sizeof(T);
     if (bytes > cl.device().max_alloc_bytes)
-      throw Error("a device buffer of " + std::to_string(bytes) + " bytes exceeds the device's " +
+      throw DeviceMemoryError("a device buffer of " + std::to_string(bytes) + " bytes exceeds the device's " +
                   "maximum allocation of " + std::to_string(cl.device().max_alloc_bytes) +
                   " bytes (" + cl.device().name + ")");
     cl_int err = CL_SUCCESS;

@@ -138,7 +138,31 @@ DeviceInfo select_device(const std::string& spec_arg) {
   throw Error(origin + " '" + spec + "': no device name contains it; found:" + list_for_message(devices));
 }
 
+namespace {
+
+// ZRAK_DEVICE_MEMORY=N[K|M|G]: the device memory zrak may use, and so its largest buffer
+// (a shared GPU, or a small device's limits tried on a large one).
+void apply_memory_limit(DeviceInfo& d) {
+  const char* env = std::getenv("ZRAK_DEVICE_MEMORY");
+  if (env == nullptr || *env == '\0') return;
+  char* end = nullptr;
+  const double value = std::strtod(env, &end);
+  double scale = 1.0;
+  const std::string unit = lower(end);
+  if (unit == "k") scale = 1024.0;
+  else if (unit == "m") scale = 1024.0 * 1024.0;
+  else if (unit == "g") scale = 1024.0 * 1024.0 * 1024.0;
+  if (end == env || !(value >= 1.0) || !(unit.empty() || unit == "k" || unit == "m" || unit == "g"))
+    throw Error(std::string("ZRAK_DEVICE_MEMORY='") + env + "': expected a number of bytes, optionally with K, M or G");
+  const uint64_t bytes = static_cast<uint64_t>(value * scale);
+  d.global_mem_bytes = std::min<uint64_t>(d.global_mem_bytes, bytes);
+  d.max_alloc_bytes = std::min<uint64_t>(d.max_alloc_bytes, bytes);
+}
+
+}  // namespace
+
 ClContext::ClContext(const DeviceInfo& device) : device_(device) {
+  apply_memory_limit(device_);
   cl_int err = CL_SUCCESS;
   const cl_context_properties props[] = {CL_CONTEXT_PLATFORM,
                                          reinterpret_cast<cl_context_properties>(device.platform), 0};

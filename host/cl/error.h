@@ -22,6 +22,12 @@ class ClError : public Error {
   cl_int code_;
 };
 
+// A buffer larger than the device allows (its largest allocation, or ZRAK_DEVICE_MEMORY).
+class DeviceMemoryError : public Error {
+ public:
+  using Error::Error;
+};
+
 }  // namespace zrak
 
 // The one shape of OpenCL error check (STYLE.md): evaluates `call` once.

@@ -67,7 +67,7 @@ const char* stage_name(Stage s) {
   return names[static_cast<int>(s)];
 }
 
-Renderer::Renderer(ClContext& cl, const Scene& scene)
+Renderer::Renderer(ClContext& cl, const Scene& scene) try
     : cl_(cl),
       camera_(scene.camera),
       light_records_(flatten_lights(scene.lights, scene.source)),
@@ -101,6 +101,61 @@ Renderer::Renderer(ClContext& cl, const Scene& scene)
   textures_.upload(cl_, textures.descriptors);
   texels_.upload(cl_, textures.texels);
   lights_.upload(cl_, light_records_);
+} catch (const DeviceMemoryError& e) {
+  throw InputError(scene.source, std::string("the scene does not fit the device: ") + e.what());
+}
+
+struct Renderer::FrameWork {
+  DevFrame frame{};
+  size_t shadows_per_ray = 0;  // shadow rays one path ray may spawn
+  size_t capacity = 0;         // rays per path queue
+  size_t shadow_capacity = 0;  // rays in the shadow queue
+  RenderStats stats;
+  std::vector<std::pair<Stage, cl_event>> events;
+
+  cl_event* timed(Stage s) {
+    events.emplace_back(s, nullptr);
+    return &events.back().second;
+  }
+  // Rays one path ray at `depth` may send on: G glossy (or one mirror) + one refracted at
+  // the camera ray's hit, a mirror + a refracted one deeper, none at the maximum depth.
+  size_t children(zk_u32 depth) const {
+    if (depth >= frame.max_depth) return 0;
+    return depth == 0 ? frame.glossy_samples + 1 : 2;
+  }
+};
+
+void Renderer::trace_depth(FrameWork& work, zk_u32 depth, zk_u32 count) {
+  PathQueue& queue = queues_[depth];
+  PathQueue& next = queues_[depth + 1];
+  tracer_.enqueue_closest(queue.rays, count, queue.hits, work.timed(Stage::kIntersectClosest));
+  const size_t children = work.children(depth);
+  size_t chunk = children > 0 ? work.capacity / children : work.capacity;
+  if (work.shadows_per_ray > 0) chunk = std::min(chunk, work.shadow_capacity / work.shadows_per_ray);
+  ZK_ASSERT(chunk > 0, "a path queue smaller than one ray's children");
+  for (zk_u32 first = 0; first < count; first += static_cast<zk_u32>(chunk)) {
+    const zk_u32 end = static_cast<zk_u32>(std::min<size_t>(count, first + chunk));
+    const zk_u32 zeros[2] = {0, 0};
+    ZK_CL_CHECK(clEnqueueWriteBuffer(cl_.queue(), counters_.mem(), CL_FALSE, 0, sizeof zeros, zeros, 0, nullptr,
+                                     nullptr));
+    shade_.set_args(first, end, queue.rays, queue.hits, queue.paths, work.frame, positions_, normals_, uvs_, triangles_,
+                    spheres_, prim_material_, materials_, textures_, texels_, lights_, shadow_rays_, shadow_info_,
+                    sums_, next.rays, next.paths, counters_);
+    shade_.run(cl_, end - first, 64, work.timed(Stage::kShadeSurface));
+    zk_u32 counts[2] = {0, 0};
+    ZK_CL_CHECK(
+        clEnqueueReadBuffer(cl_.queue(), counters_.mem(), CL_TRUE, 0, sizeof counts, counts, 0, nullptr, nullptr));
+    ZK_ASSERT(counts[0] <= work.shadow_capacity && counts[1] <= (end - first) * children, "a ray queue overflowed");
+    if (counts[0] > 0) {
+      tracer_.enqueue_occluded(shadow_rays_, counts[0], occluded_, work.timed(Stage::kIntersectAny));
+      accumulate_.set_args(counts[0], shadow_info_, occluded_, sums_);
+      accumulate_.run(cl_, counts[0], 64, work.timed(Stage::kAccumulate));
+    }
+    work.stats.shadow_rays += counts[0];
+    if (counts[1] > 0) trace_depth(work, depth + 1, counts[1]);
+  }
+  if (depth > 0) work.stats.secondary_rays += count;
+  work.stats.max_depth_reached = std::max(work.stats.max_depth_reached, static_cast<int>(depth));
 }
 
 std::vector<float> Renderer::render(const RenderSettings& settings, RenderStats* stats_out,
@@ -137,89 +192,68 @@ std::vector<float> Renderer::render(const RenderSettings& settings, RenderStats*
   frame.jitter = settings.jitter || spp > 1 || settings.first_sample > 0 ? 1u : 0u;
 
   // Shadow rays a path ray may spawn: one per point light, its samples per area light.
-  size_t shadows_per_ray = 0;
+  FrameWork work;
+  work.frame = frame;
   for (const DevLight& l : light_records_) {
     const zk_u32 own = ZK_AS_U32(l.color.w);
-    shadows_per_ray += ZK_AS_U32(l.position.w) == ZK_LIGHT_POINT ? 1 : (own > 0 ? own : frame.area_samples);
+    work.shadows_per_ray += ZK_AS_U32(l.position.w) == ZK_LIGHT_POINT ? 1 : (own > 0 ? own : frame.area_samples);
   }
-  // Camera rays per batch: their queues (and the first bounce's) within a quarter of the
-  // device's memory and its allocation limit. Deeper queues grow to what the rays need.
-  const size_t budget = std::min<size_t>(cl_.device().global_mem_bytes / 4, cl_.device().max_alloc_bytes);
-  const size_t path_bytes = sizeof(DevRay) + sizeof(DevPathState);
-  const size_t bytes_per_ray = 2 * path_bytes + sizeof(DevHit) +
-                               shadows_per_ray * (sizeof(DevRay) + sizeof(DevShadowInfo) + sizeof(zk_u32));
-  const size_t first_children = frame.max_depth > 0 ? frame.glossy_samples + 1 : 0;
-  size_t batch = std::min(kMaxBatchRays, budget / (bytes_per_ray + first_children * path_bytes));
-  batch = std::max(spp, batch / spp * spp);  // whole pixels
+  // Every depth's path queue holds Q rays; a chunk shaded at once fills at most the next
+  // queue and the shadow queue (Q × shadow rays per ray). Q from the memory budget.
+  const size_t budget = memory_budget_ > 0 ? memory_budget_
+                                           : std::min<size_t>(cl_.device().global_mem_bytes / 4,
+                                                              cl_.device().max_alloc_bytes);
+  const size_t depths = frame.max_depth + 1;
+  const size_t fixed_bytes = 3 * pixels * sizeof(int64_t) + pixels * (sizeof(zk_u32) + sizeof(zk_f4)) +
+                             2 * sizeof(zk_u32) + sizeof(DevRay) + sizeof(DevPathState) + sizeof(DevHit);
+  const size_t queue_bytes_per_ray = depths * (sizeof(DevRay) + sizeof(DevPathState) + sizeof(DevHit)) +
+                                     work.shadows_per_ray * (sizeof(DevRay) + sizeof(DevShadowInfo) + sizeof(zk_u32));
+  const size_t most_children = std::max<size_t>(1, work.children(0));
+  size_t capacity = budget > fixed_bytes ? std::min(kMaxBatchRays, (budget - fixed_bytes) / queue_bytes_per_ray) : 0;
+  capacity = capacity / spp * spp;  // camera batches of whole pixels
+  if (capacity < std::max(spp, most_children))
+    throw Error("a device memory budget of " + std::to_string(budget) + " bytes holds no batch of " +
+                std::to_string(width) + "×" + std::to_string(height) + " at " + std::to_string(spp) +
+                " samples per pixel and depth " + std::to_string(frame.max_depth) + " (" + cl_.device().name + ")");
+  work.capacity = capacity;
+  work.shadow_capacity = std::max<size_t>(1, capacity * work.shadows_per_ray);
 
   pixel_order_.upload(cl_, tile_order(width, height, settings.tile_size));
   counters_.reserve(cl_, 2);
   sums_.reserve(cl_, 3 * pixels);
   image_.reserve(cl_, pixels);
+  if (queues_.size() < depths + 1) queues_.resize(depths + 1);
+  for (size_t d = 0; d <= depths; ++d) {  // the one past the deepest is never written
+    const size_t n = d < depths ? capacity : 1;
+    queues_[d].rays.reserve(cl_, n);
+    queues_[d].paths.reserve(cl_, n);
+    queues_[d].hits.reserve(cl_, n);
+  }
+  shadow_rays_.reserve(cl_, work.shadow_capacity);
+  shadow_info_.reserve(cl_, work.shadow_capacity);
+  occluded_.reserve(cl_, work.shadow_capacity);
+  work.stats.queue_capacity = capacity;
+  work.stats.queue_bytes = fixed_bytes + capacity * queue_bytes_per_ray;
   const int64_t zero64 = 0;
   ZK_CL_CHECK(clEnqueueFillBuffer(cl_.queue(), sums_.mem(), &zero64, sizeof zero64, 0, 3 * pixels * sizeof(int64_t), 0,
                                   nullptr, nullptr));
 
-  RenderStats stats;
-  std::vector<std::pair<Stage, cl_event>> events;
-  auto timed = [&](Stage s) {
-    events.emplace_back(s, nullptr);
-    return &events.back().second;
-  };
   const size_t total = pixels * spp;
-  for (size_t first = 0; first < total; first += batch) {
-    const zk_u32 n = static_cast<zk_u32>(std::min(batch, total - first));
-    int cur = 0;
-    rays_[cur].reserve(cl_, n);
-    paths_[cur].reserve(cl_, n);
-    generate_.set_args(pixel_order_, static_cast<zk_u32>(first / spp), n, frame, rays_[cur], paths_[cur]);
-    generate_.run(cl_, n, 64, timed(Stage::kGenerateCameraRays));
-    stats.camera_rays += n;
-
-    // Depth by depth: trace this queue, shade it (filling the shadow queue and the next).
-    zk_u32 count = n;
-    for (zk_u32 depth = 0; count > 0; ++depth) {
-      const int next = 1 - cur;
-      const size_t children = depth < frame.max_depth ? (depth == 0 ? first_children : 2) : 0;
-      hits_.reserve(cl_, count);
-      rays_[next].reserve(cl_, std::max<size_t>(1, count * children));
-      paths_[next].reserve(cl_, std::max<size_t>(1, count * children));
-      const size_t shadow_capacity = std::max<size_t>(1, count * shadows_per_ray);
-      shadow_rays_.reserve(cl_, shadow_capacity);
-      shadow_info_.reserve(cl_, shadow_capacity);
-      occluded_.reserve(cl_, shadow_capacity);
-
-      tracer_.enqueue_closest(rays_[cur], count, hits_, timed(Stage::kIntersectClosest));
-      const zk_u32 zeros[2] = {0, 0};
-      ZK_CL_CHECK(clEnqueueWriteBuffer(cl_.queue(), counters_.mem(), CL_FALSE, 0, sizeof zeros, zeros, 0, nullptr,
-                                       nullptr));
-      shade_.set_args(count, rays_[cur], hits_, paths_[cur], frame, positions_, normals_, uvs_, triangles_, spheres_,
-                      prim_material_, materials_, textures_, texels_, lights_, shadow_rays_, shadow_info_, sums_,
-                      rays_[next], paths_[next], counters_);
-      shade_.run(cl_, count, 64, timed(Stage::kShadeSurface));
-      zk_u32 counts[2] = {0, 0};
-      ZK_CL_CHECK(clEnqueueReadBuffer(cl_.queue(), counters_.mem(), CL_TRUE, 0, sizeof counts, counts, 0, nullptr,
-                                      nullptr));
-      ZK_ASSERT(counts[0] <= shadow_capacity && counts[1] <= count * children, "a ray queue overflowed");
-      if (counts[0] > 0) {
-        tracer_.enqueue_occluded(shadow_rays_, counts[0], occluded_, timed(Stage::kIntersectAny));
-        accumulate_.set_args(counts[0], shadow_info_, occluded_, sums_);
-        accumulate_.run(cl_, counts[0], 64, timed(Stage::kAccumulate));
-      }
-      stats.shadow_rays += counts[0];
-      if (depth > 0) stats.secondary_rays += count;
-      stats.max_depth_reached = std::max(stats.max_depth_reached, static_cast<int>(depth));
-      count = counts[1];
-      cur = next;
-    }
-    ++stats.batches;
+  for (size_t first = 0; first < total; first += capacity) {
+    const zk_u32 n = static_cast<zk_u32>(std::min(capacity, total - first));
+    generate_.set_args(pixel_order_, static_cast<zk_u32>(first / spp), n, frame, queues_[0].rays, queues_[0].paths);
+    generate_.run(cl_, n, 64, work.timed(Stage::kGenerateCameraRays));
+    work.stats.camera_rays += n;
+    trace_depth(work, 0, n);
+    ++work.stats.batches;
     if (progress) progress(static_cast<double>(first + n) / static_cast<double>(total));
   }
   resolve_.set_args(static_cast<zk_u32>(pixels), sums_, frame, image_);
-  resolve_.run(cl_, pixels, 64, timed(Stage::kResolve));
+  resolve_.run(cl_, pixels, 64, work.timed(Stage::kResolve));
   const std::vector<zk_f4> image = image_.download(cl_);
 
-  for (auto& [stage, e] : events) {
+  RenderStats& stats = work.stats;
+  for (auto& [stage, e] : work.events) {
     if (e == nullptr) continue;
     stats.stage_ms[static_cast<int>(stage)] += event_ms(e);
     clReleaseEvent(e);

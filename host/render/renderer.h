@@ -39,6 +39,8 @@ struct RenderStats {
   size_t camera_rays = 0, secondary_rays = 0, shadow_rays = 0;
   int max_depth_reached = 0;
   int batches = 0;
+  size_t queue_bytes = 0;                      // device memory of this frame's ray queues and sums
+  size_t queue_capacity = 0;                   // rays per path queue (and camera rays per batch)
   double total_ms = 0.0;                       // wall time of render()
 };
 
@@ -52,6 +54,11 @@ class Renderer {
                             const std::function<void(double)>& progress = {});
 
   const KdBuildStats& tree_stats() const { return tree_.stats; }
+
+  // Device memory a frame's queues may take (0: the default, a quarter of the device's
+  // memory and at most its largest allocation). A frame never needs more: camera rays come
+  // in batches, and each depth's queue is shaded in chunks whose children fit the next one.
+  void set_memory_budget(size_t bytes) { memory_budget_ = bytes; }
 
  private:
   ClContext& cl_;
@@ -72,17 +79,27 @@ class Renderer {
   ClBuffer<float> texels_;
   ClBuffer<DevLight> lights_;
 
-  // Per frame and per batch.
+  // Per frame and per batch: a path queue per depth (its rays, their states and hits).
+  struct PathQueue {
+    ClBuffer<DevRay> rays;
+    ClBuffer<DevPathState> paths;
+    ClBuffer<DevHit> hits;
+  };
+  struct FrameWork;
   ClBuffer<zk_u32> pixel_order_;
-  ClBuffer<DevRay> rays_[2], shadow_rays_;  // path queues: this depth's and the next
-  ClBuffer<DevPathState> paths_[2];
-  ClBuffer<DevHit> hits_;
+  std::vector<PathQueue> queues_;
+  ClBuffer<DevRay> shadow_rays_;
   ClBuffer<DevShadowInfo> shadow_info_;
   ClBuffer<zk_u32> occluded_, counters_;  // counters_: shadow rays, next-depth rays
   ClBuffer<int64_t> sums_;
   ClBuffer<zk_f4> image_;
 
   Kernel generate_, shade_, accumulate_, resolve_;
+  size_t memory_budget_ = 0;
+
+  // Traces depth `depth`'s queue (count rays) and shades it chunk by chunk, each chunk's
+  // shadow rays traced and accumulated and its children traced (recursively) before the next.
+  void trace_depth(FrameWork& work, zk_u32 depth, zk_u32 count);
 };
 
 }  // namespace zrak

@@ -1,7 +1,7 @@
 /* shade_surface — DESIGN §5's direct light at each path ray's closest hit.
- * Reads:  rays, hits, paths [count]; the scene's shading data (positions, normals, uvs and
- *         vertex indices of triangles; spheres; a material per primitive), materials,
- *         textures, lights, the frame.
+ * Reads:  rays, hits, paths [first, end) (a chunk of the path queue); the scene's shading
+ *         data (positions, normals, uvs and vertex indices of triangles; spheres; a material
+ *         per primitive), materials, textures, lights, the frame.
  * Writes: the ambient term (and the background for misses) straight into pixel sums; one
  *         shadow ray per point light and S per area light into the shadow queue (an atomic
  *         counter hands out slots), each carrying what it adds if nothing blocks it.
@@ -21,7 +21,7 @@ inline float3 zk_phong(float3 n, float3 v, float3 l, float3 e, float3 kd_c, floa
   return e * (kd_c * ndl + (float3)(spec)); /* specular in the light's colour */
 }
 
-__kernel void shade_surface(uint count, __global const DevRay* rays, __global const DevHit* hits,
+__kernel void shade_surface(uint first, uint end, __global const DevRay* rays, __global const DevHit* hits,
                             __global const DevPathState* paths, DevFrame frame,
                             __global const float4* positions, __global const float4* normals,
                             __global const float2* uvs, __global const uint4* triangles,
@@ -34,8 +34,8 @@ __kernel void shade_surface(uint count, __global const DevRay* rays, __global co
   /* counters[0]: shadow rays written, counters[1]: next-depth rays written. */
   __global uint* shadow_count = counters;
   __global uint* next_count = counters + 1;
-  const uint i = get_global_id(0);
-  if (i >= count) return;
+  const uint i = first + get_global_id(0);
+  if (i >= end) return;
   const DevHit hit = hits[i];
   const DevPathState path = paths[i];
   const DevRay ray = rays[i];

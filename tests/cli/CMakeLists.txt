@@ -87,3 +87,20 @@ add_test(NAME "cli: render the showcase" COMMAND ${ZRAK_BIN} render ${PROJECT_SO
 set_tests_properties("cli: render the showcase" PROPERTIES
   ENVIRONMENT "ZRAK_CACHE_DIR=${CMAKE_BINARY_DIR}/test-kernel-cache"
   PASS_REGULAR_EXPRESSION "showcase.png, 48x48, 1 spp.*rays: 2304 camera, [0-9]+ reflected/refracted")
+
+# A scene larger than the device may hold (ZRAK_DEVICE_MEMORY stands in for a small device):
+# the scene file and the limit, never a crash or a black image.
+zrak_cli_failure("render: a scene larger than the device's allocation limit"
+  "bun_zipper\\.ply: the scene does not fit the device: a device buffer of [0-9]+ bytes exceeds the device's maximum allocation of 65536 bytes"
+  ${ZRAK_BIN} render ${PROJECT_SOURCE_DIR}/scenes/bunny/bun_zipper.ply -o ${BAD}/never.png --size 8)
+set_tests_properties("cli: render: a scene larger than the device's allocation limit" PROPERTIES
+  ENVIRONMENT "ZRAK_CACHE_DIR=${CMAKE_BINARY_DIR}/test-kernel-cache;ZRAK_DEVICE_MEMORY=64K")
+zrak_cli_failure("render: a bad ZRAK_DEVICE_MEMORY" "ZRAK_DEVICE_MEMORY='lots': expected a number of bytes, optionally with K, M or G"
+  ${ZRAK_BIN} render ${BAD}/one_triangle.obj -o ${BAD}/never.png --size 8)
+set_tests_properties("cli: render: a bad ZRAK_DEVICE_MEMORY" PROPERTIES ENVIRONMENT "ZRAK_DEVICE_MEMORY=lots")
+# --depth and --glossy-samples reach the renderer: depth 0 traces no secondary ray.
+add_test(NAME "cli: render --depth 0" COMMAND ${ZRAK_BIN} render ${PROJECT_SOURCE_DIR}/scenes/cornell_spheres.json
+  -o ${CMAKE_CURRENT_BINARY_DIR}/cornell_depth0.png --size 32x32 --depth 0 --glossy-samples 3)
+set_tests_properties("cli: render --depth 0" PROPERTIES
+  ENVIRONMENT "ZRAK_CACHE_DIR=${CMAKE_BINARY_DIR}/test-kernel-cache"
+  PASS_REGULAR_EXPRESSION "rays: 1024 camera, 0 reflected/refracted \\(to depth 0\\)")

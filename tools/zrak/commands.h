@@ -15,7 +15,7 @@ struct RenderOptions {
   std::string input, out, device;
   int width = 0, height = 0;  // 0: the scene's settings
   // Negative: the scene's settings.
-  int spp = -1, area_samples = -1, tile = -1;
+  int spp = -1, area_samples = -1, glossy_samples = -1, depth = -1, tile = -1;
   long long seed = -1;
   bool preview = false;  // colour × |N·V| only (host/render/preview.h)
 };

@@ -39,13 +39,17 @@ int main(int argc, char** argv) {
 
   zrak::cli::RenderOptions render;
   std::string render_size;
-  CLI::App* render_cmd = app.add_subcommand("render", "Render a scene (direct light, Phong, shadows) into an image");
+  CLI::App* render_cmd = app.add_subcommand("render", "Render a scene (Whitted: Phong, hard and soft shadows, reflection, refraction) into an image");
   render_cmd->add_option("input", render.input, "Scene (.json, an OBJ in the thesis's convention) or any model file")->required();
   render_cmd->add_option("-o,--out", render.out, "Output image (.png, .exr, …)")->required();
   render_cmd->add_option("--size", render_size, "Image size WxH (or N for NxN); default: the scene's settings");
   render_cmd->add_option("--spp", render.spp, "Samples per pixel (anti-aliasing)")->check(CLI::Range(1, 65536));
   render_cmd->add_option("--area-samples", render.area_samples, "Shadow rays per area light (lights without their own count)")
       ->check(CLI::Range(1, 4096));
+  render_cmd->add_option("--depth", render.depth, "Maximum reflection/refraction depth (0: direct light only)")
+      ->check(CLI::Range(0, 32));
+  render_cmd->add_option("--glossy-samples", render.glossy_samples, "Rays in a glossy material's cone")
+      ->check(CLI::Range(1, 1024));
   render_cmd->add_option("--tile", render.tile, "Tile size in pixels")->check(CLI::Range(8, 1024));
   render_cmd->add_option("--seed", render.seed, "Random seed")->check(CLI::Range(0LL, 4294967295LL));
   render_cmd->add_flag("--preview", render.preview, "Material colour × |N·V| only, no lights");

@@ -35,6 +35,8 @@ int run_render(const RenderOptions& o) {
   if (o.width > 0) settings.width = o.width, settings.height = o.height;
   if (o.spp > 0) settings.samples_per_pixel = o.spp;
   if (o.area_samples > 0) settings.area_light_samples = o.area_samples;
+  if (o.glossy_samples > 0) settings.glossy_samples = o.glossy_samples;
+  if (o.depth >= 0) settings.max_depth = o.depth;
   if (o.tile > 0) settings.tile_size = o.tile;
   if (o.seed >= 0) settings.seed = static_cast<uint32_t>(o.seed);
 
