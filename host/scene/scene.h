@@ -122,6 +122,25 @@ struct RenderSettings {
   bool jitter = false;           // jitter even one sample per pixel (always with more than one)
 };
 
+// --- Moving content (DESIGN §1) ---------------------------------------------------------
+
+// Geometry in a space of its own, built into its own kd-tree once; instances place it.
+// Its meshes' world_from_object place them in the sub-scene's space (baked at build).
+struct SubScene {
+  std::string name;
+  std::vector<MeshObject> meshes;
+  std::vector<Sphere> spheres;
+};
+
+// A sub-scene placed in the world. Many instances may share one sub-scene.
+struct Instance {
+  std::string name;
+  uint32_t sub_scene = 0;             // index into Scene::sub_scenes
+  glm::mat4 world_from_object{1.0f};  // affine; non-uniform scale allowed
+  int material = -1;                  // index into Scene::materials overriding every
+                                      // primitive's own; -1: the primitives' materials
+};
+
 struct Scene {
   std::string source;  // the file it came from
   Camera camera;
@@ -129,9 +148,14 @@ struct Scene {
   std::vector<Light> lights;
   std::vector<Material> materials;  // materials[0] is the default material
   std::vector<Texture> textures;
+  // The static geometry, in world space: one sub-scene under an identity instance.
   std::vector<MeshObject> meshes;
   std::vector<Sphere> spheres;
   std::vector<SubSceneBox> sub_scene_boxes;
+  // Moving content: sub-scenes and the instances that place them (whoever animates the
+  // scene rewrites the instances' transforms every frame).
+  std::vector<SubScene> sub_scenes;
+  std::vector<Instance> instances;
 
   Scene() { materials.push_back(Material{"default"}); }
 };
