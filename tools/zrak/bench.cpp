@@ -17,6 +17,7 @@
 #include "host/render/ray_sets.h"
 #include "host/render/ray_tracer.h"
 #include "host/scene/mesh.h"
+#include "tools/zrak/bench_stats.h"
 #ifdef ZRAK_HAVE_EMBREE
 #include "host/accel/embree_reference.h"
 #endif
@@ -32,54 +33,6 @@ double ms_since(Clock::time_point start) {
 
 double mrays_per_s(size_t rays, double seconds) {
   return seconds > 0.0 ? static_cast<double>(rays) / seconds * 1e-6 : 0.0;
-}
-
-#if defined(__GNUC__)
-__attribute__((format(printf, 1, 2)))
-#endif
-std::string format(const char* fmt, ...) {
-  char buffer[512];
-  va_list args;
-  va_start(args, fmt);
-  std::vsnprintf(buffer, sizeof buffer, fmt, args);
-  va_end(args);
-  return buffer;
-}
-
-// --- Median and spread of N timed runs ----------------------------------------------------
-
-struct Summary {
-  double median = 0.0, min = 0.0, max = 0.0;
-
-  // Every run lay within this many percent of the median.
-  double spread_percent() const {
-    return median > 0.0 ? 100.0 * std::max(max - median, median - min) / median : 0.0;
-  }
-};
-
-// Calls `run` once to warm up (lazy initialisation, caches, thread pools), then `runs`
-// times; summarises what those timed calls returned (each returns the figure to report).
-template <typename Run>
-Summary measure(int runs, Run&& run) {
-  run();
-  std::vector<double> values;
-  for (int i = 0; i < runs; ++i) values.push_back(run());
-  std::sort(values.begin(), values.end());
-  const size_t n = values.size();
-  Summary s;
-  s.median = n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
-  s.min = values.front();
-  s.max = values.back();
-  return s;
-}
-
-// "45.1 ±3%": about three significant digits, then the spread.
-std::string format_summary(const std::optional<Summary>& s) {
-  if (!s) return "-";
-  const double v = s->median;
-  const std::string value = v >= 100.0 ? format("%.0f", v) : v >= 10.0 ? format("%.1f", v) : format("%.2f", v);
-  const double spread = s->spread_percent();
-  return value + (spread >= 1.0 ? format(" ±%.0f%%", spread) : format(" ±%.1f%%", spread));
 }
 
 // --- Agreement between two engines on the same rays ---------------------------------------

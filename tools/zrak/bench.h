@@ -13,6 +13,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace zrak {
 
@@ -23,6 +24,17 @@ struct BenchOptions {
   int runs = 5;        // timed runs per figure, after one warm-up
   std::string device;  // select_device() spec: "" (ZRAK_DEVICE, first GPU, first device), index or name
 };
+
+struct SceneBenchOptions {
+  std::string scene;              // any file load_scene() reads
+  std::vector<int> sizes{512, 1024};
+  int depth = 5;
+  int runs = 5;
+  std::string device;
+};
+
+// The renderer's per-stage table for the thesis's three configurations (bench_scene.cpp).
+int run_bench_scene(const SceneBenchOptions& options);
 
 // Prints the bench table to stdout and returns the exit status (0). Errors (unreadable
 // mesh, no device, bad options) are thrown as zrak::Error for the caller to print.

@@ -65,7 +65,13 @@ int main(int argc, char** argv) {
 
   zrak::BenchOptions bench;
   CLI::App* bench_cmd = app.add_subcommand("bench", "Build time and Mrays/s, beside Embree");
-  bench_cmd->add_option("--mesh", bench.mesh, "Mesh file")->required();
+  zrak::SceneBenchOptions scene_bench;
+  CLI::Option* bench_mesh = bench_cmd->add_option("--mesh", bench.mesh, "Mesh file: traversal rates beside Embree");
+  CLI::Option* bench_scene = bench_cmd->add_option("--scene", scene_bench.scene,
+      "Scene file: the renderer's stages (point light, area light ×16, 4× AA)");
+  bench_mesh->excludes(bench_scene);
+  bench_cmd->add_option("--sizes", scene_bench.sizes, "With --scene: image sides to measure")->delimiter(',');
+  bench_cmd->add_option("--depth", scene_bench.depth, "With --scene: maximum depth")->check(CLI::Range(0, 32));
   bench_cmd->add_option("--size", bench.size, "Image side in pixels (primary rays = size²)");
   bench_cmd->add_flag("--embree", bench.embree, "Also measure Embree 3 on the same rays");
   bench_cmd->add_option("--runs", bench.runs, "Timed runs per figure (median reported)");
@@ -84,7 +90,18 @@ int main(int argc, char** argv) {
       return zrak::cli::run_render(render);
     }
     if (trace_cmd->parsed()) return zrak::cli::run_trace(trace);
-    if (bench_cmd->parsed()) return zrak::run_bench(bench);
+    if (bench_cmd->parsed()) {
+      if (!scene_bench.scene.empty()) {
+        scene_bench.runs = bench.runs;
+        scene_bench.device = bench.device;
+        return zrak::run_bench_scene(scene_bench);
+      }
+      if (bench.mesh.empty()) {
+        std::cerr << "zrak bench: give --mesh FILE or --scene FILE\n";
+        return 2;
+      }
+      return zrak::run_bench(bench);
+    }
   } catch (const std::exception& e) {
     std::cerr << "zrak: error: " << e.what() << "\n";
     return 1;
