@@ -14,6 +14,11 @@ add_library(zrak_core STATIC
   scene/scene_file.cpp
   scene/scene_geometry.cpp
   scene/material.cpp
+  scene/aff.cpp
+  anim/animation.cpp
+  anim/character_import.cpp
+  anim/gltf_channels.cpp
+  anim/kochanek_bartels.cpp
   accel/triangle_wald.cpp
   accel/primitive.cpp
   accel/kdtree_builder.cpp

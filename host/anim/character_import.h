@@ -1,0 +1,58 @@
+// Characters from files, through Assimp 5.2: MilkShape 3D (.ms3d), glTF 2.0 (.gltf, .glb),
+// 3DS keyframes as far as Assimp exposes them, and any other format whose Assimp import has a
+// node tree with animations or bones.
+//
+// Skeleton: every Assimp node, depth first (parents before children), rest transform = the
+// node's transformation decomposed into T, R, S.
+// Clips: Assimp's animations, key times in ticks / mTicksPerSecond (0 means 25, Assimp's
+// convention; MS3D gives its frame rate, one tick per frame, keys from frame 1), linear. For
+// glTF the samplers are read from the file (gltf_channels.h) so STEP and CUBICSPLINE stay exact.
+// A file with one long take names its clips in a sidecar "<model file>.clips.json":
+//   {"frames_per_second": 30, "clips": [{"name": "walk", "frames": [2, 14]}, …]}
+// each clip plays frames first … last of the take (MS3D frame f is at f / fps seconds).
+//
+// Rigid parts (the 2010 thesis's method, for ray tracing without re-building per frame):
+//   - A skinned mesh is cut along its bones: each triangle goes to the bone with the largest
+//     total weight over its three vertices (ties: the lower node index), its vertices moved
+//     into that bone's space by the bone's inverse bind matrix (aiBone::mOffsetMatrix), so
+//     world_from_object = the bone's world matrix at time t places it. A triangle none of
+//     whose vertices has a weight stays with the mesh's node, like an unskinned mesh.
+//   - An unskinned mesh is a part of the node it hangs on, in that node's space.
+//   - One SubScene per node that gets triangles (named after the node), one MeshObject in it
+//     per source mesh; materials and textures are appended to the Scene as load_model does.
+//   What this loses for blended skins: a vertex weighted to several bones is carried rigidly
+//   by one of them, so where a skin blends across a joint the triangles of the two sides
+//   separate when the joint bends — cracks open on the outside of the bend and the sides
+//   interpenetrate on the inside — and nothing stretches: the smooth bulge of a blended
+//   elbow or shoulder becomes two rigid pieces. Files skinned to one bone per vertex (MS3D's
+//   classic format) lose nothing but the look of such joints. Morph targets are ignored.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "host/anim/animation.h"
+#include "host/scene/scene.h"
+
+namespace zrak {
+
+// The rigid pieces of a character: parts[i] moves with skeleton node part_node[i].
+struct CharacterParts {
+  std::vector<SubScene> parts;
+  std::vector<int> part_node;
+};
+
+// Loads `path`'s skeleton and clips; with `parts`, also its meshes cut into rigid parts (their
+// materials and textures appended to `scene`). Bad input — unreadable, truncated or malformed
+// file, a file with neither animation nor skinned mesh — is an InputError naming the file.
+Character load_character(const std::string& path, Scene& scene, CharacterParts* parts = nullptr);
+
+// Clips cut from one take by frame ranges: clip i plays take time [first / fps, last / fps].
+struct FrameRange {
+  std::string name;
+  double first = 0.0, last = 0.0;
+};
+std::vector<Clip> cut_clips(const Clip& take, const std::vector<FrameRange>& ranges,
+                            double frames_per_second);
+
+}  // namespace zrak
