@@ -23,6 +23,7 @@ add_library(zrak_core STATIC
   accel/primitive.cpp
   accel/kdtree_builder.cpp
   accel/kdtree_traverse.cpp
+  accel/instances.cpp
   device/flatten.cpp
   device/layout_check.cpp
   render/ray_sets.cpp

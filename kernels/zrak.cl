@@ -17,6 +17,7 @@
 #include "lib/intersect_sphere.cl"
 #include "lib/kdtree_traverse.cl"
 #include "lib/kdtree_traverse_packet.cl"
+#include "lib/instance.cl"
 #include "lib/texture.cl"
 #include "lib/material.cl"
 #include "lib/rng.cl"

@@ -64,6 +64,64 @@ std::vector<DevMaterial> flatten_materials(const std::vector<Material>& material
   return out;
 }
 
+DevSubScenes flatten_sub_scenes(const std::vector<SubSceneAccel>& subs) {
+  DevSubScenes out;
+  uint64_t prims = 0, tris = 0, spheres = 0;
+  for (const SubSceneAccel& a : subs) {
+    DevSubScenes::Span span;
+    span.node_base = static_cast<uint32_t>(out.nodes.size());
+    span.leaf_base = static_cast<uint32_t>(out.leaves.size());
+    span.prim_base = static_cast<uint32_t>(prims);
+    span.tri_base = static_cast<uint32_t>(tris);
+    span.sphere_base = static_cast<uint32_t>(spheres);
+    span.triangle_count = a.triangle_count;
+    span.primitive_count = a.primitive_count();
+    span.bounds = a.tree.bounds;
+    out.spans.push_back(span);
+    out.nodes.insert(out.nodes.end(), a.tree.nodes.begin(), a.tree.nodes.end());
+    const std::vector<DevPrimitive> leaves = flatten_leaf_primitives(a.primitives, a.tree);
+    out.leaves.insert(out.leaves.end(), leaves.begin(), leaves.end());
+    prims += a.primitive_count();
+    tris += a.triangle_count;
+    spheres += a.primitive_count() - a.triangle_count;
+    if (prims >= ZK_MISS || out.nodes.size() >= ZK_MISS || out.leaves.size() >= ZK_MISS)
+      throw Error("the sub-scenes hold more primitives, nodes or leaf entries than 32-bit indices number");
+  }
+  return out;
+}
+
+std::vector<DevInstance> flatten_instances(const DevSubScenes& subs, const std::vector<InstancePlacement>& instances) {
+  std::vector<DevInstance> out;
+  out.reserve(instances.size());
+  uint64_t id = 0;
+  for (size_t i = 0; i < instances.size(); ++i) {
+    const InstancePlacement& p = instances[i];
+    ZK_ASSERT(p.sub_scene < subs.spans.size(), "an instance of a sub-scene that does not exist");
+    check_instance_transform(p.world_from_object, "instance " + std::to_string(i));
+    const DevSubScenes::Span& s = subs.spans[p.sub_scene];
+    const glm::mat4 object_from_world = glm::inverse(p.world_from_object);
+    DevInstance d{};
+    for (int r = 0; r < 3; ++r)  // glm is column-major: m[column][row]
+      d.object_from_world[r] = {object_from_world[0][r], object_from_world[1][r], object_from_world[2][r],
+                                object_from_world[3][r]};
+    d.bounds_min = {s.bounds.min.x, s.bounds.min.y, s.bounds.min.z, 0.0f};
+    d.bounds_max = {s.bounds.max.x, s.bounds.max.y, s.bounds.max.z, 0.0f};
+    d.node_base = s.node_base;
+    d.leaf_base = s.leaf_base;
+    d.id_base = static_cast<zk_u32>(id);
+    d.prim_base = s.prim_base;
+    d.tri_base = s.tri_base;
+    d.tri_count = s.triangle_count;
+    d.sphere_base = s.sphere_base;
+    d.material = p.material;
+    d.flags = glm::determinant(glm::mat3(p.world_from_object)) < 0.0f ? ZK_INSTANCE_MIRRORED : 0u;
+    out.push_back(d);
+    id += s.primitive_count;
+    if (id >= ZK_MISS) throw Error("the instances hold more primitives than 32-bit hit ids number");
+  }
+  return out;
+}
+
 DevKdInfo flatten_kd_info(const KdTree& tree) {
   DevKdInfo info{};
   info.bounds_min = {tree.bounds.min.x, tree.bounds.min.y, tree.bounds.min.z, 0.0f};

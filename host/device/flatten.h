@@ -4,6 +4,7 @@
 
 #include <vector>
 
+#include "host/accel/instances.h"
 #include "host/accel/kdtree.h"
 #include "host/scene/mesh.h"
 #include "host/scene/scene.h"
@@ -20,6 +21,26 @@ std::vector<DevPrimitive> flatten_primitives(const Mesh& mesh, const std::vector
 std::vector<DevPrimitive> flatten_leaf_primitives(const std::vector<DevPrimitive>& by_id, const KdTree& tree);
 
 DevKdInfo flatten_kd_info(const KdTree& tree);
+
+// Every sub-scene's tree in one node buffer and one leaf-record buffer, and where each
+// starts. Sub-scene s's primitives are numbered after those of sub-scenes 0 … s-1 (prim_base),
+// its triangles after theirs (tri_base), its spheres after theirs (sphere_base): the
+// renderer's per-primitive shading arrays are concatenated in the same order.
+struct DevSubScenes {
+  struct Span {
+    uint32_t node_base = 0, leaf_base = 0, prim_base = 0, tri_base = 0, sphere_base = 0;
+    uint32_t triangle_count = 0, primitive_count = 0;
+    Bounds3 bounds;
+  };
+  std::vector<DevKdNode> nodes;
+  std::vector<DevPrimitive> leaves;
+  std::vector<Span> spans;
+};
+DevSubScenes flatten_sub_scenes(const std::vector<SubSceneAccel>& subs);
+
+// The instance records, in the given order; id_base numbers every instanced primitive.
+// Throws Error for a transform check_instance_transform() refuses or more than 2^32 - 1 ids.
+std::vector<DevInstance> flatten_instances(const DevSubScenes& subs, const std::vector<InstancePlacement>& instances);
 
 // Every texture in one float buffer, with a descriptor each (same order as `textures`).
 struct DevTextureSet {

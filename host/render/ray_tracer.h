@@ -1,10 +1,17 @@
-// zrak as an intersection engine: a mesh's kd-tree on an OpenCL device, queried with
-// batches of rays. This is the ray-query interface behind `zrak trace` and `zrak bench`.
+// zrak as an intersection engine: kd-trees on an OpenCL device, queried with batches of
+// rays. This is the ray-query interface behind `zrak trace`, `zrak bench` and the renderer.
 //
 //   ClContext cl(select_device(""));
 //   RayTracer tracer(cl, mesh, tree);
 //   std::vector<DevHit> hits = tracer.closest(rays);       // t, id (ZK_MISS), u, v
 //   std::vector<zk_u32> blocked = tracer.occluded(rays);   // 1 = something in [tmin, tmax]
+//
+// Moving content (DESIGN §1): sub-scenes with their own trees, placed by instances whose
+// transforms change every frame; a hit's id is then its instance's id_base + the
+// primitive's id in its sub-scene (instance_id_base()).
+//
+//   RayTracer tracer(cl, {build_sub_scene_accel(car), build_sub_scene_accel(wheel)});
+//   tracer.set_instances({{0, body}, {1, wheel_fl}, {1, wheel_fr}, …});  // every frame
 //
 // Rays need 0 <= tmin (hits behind the origin are not searched) and a tmax that is a number
 // (+inf allowed); upload_rays() throws zrak::Error naming the first ray that has not.
@@ -14,10 +21,12 @@
 
 #include <vector>
 
+#include "host/accel/instances.h"
 #include "host/accel/kdtree.h"
 #include "host/cl/buffer.h"
 #include "host/cl/context.h"
 #include "host/cl/program.h"
+#include "host/device/flatten.h"
 #include "host/scene/mesh.h"
 #include "kernels/shared/zrak_shared.h"
 
@@ -29,7 +38,21 @@ class RayTracer {
   RayTracer(ClContext& cl, const Mesh& mesh, const KdTree& tree, int packet_width = 0);
   // Over any primitives (flatten_primitives) and the tree built over them.
   RayTracer(ClContext& cl, const std::vector<DevPrimitive>& primitives, const KdTree& tree, int packet_width = 0);
+  // Sub-scenes, uploaded once; place them with set_instances() before tracing. (The two
+  // constructors above make one sub-scene under one identity instance.)
+  RayTracer(ClContext& cl, const std::vector<SubSceneAccel>& sub_scenes, int packet_width = 0);
   int packet_width() const { return packet_width_; }
+
+  // Rebuilds the top level over the instances and uploads it with the instance records.
+  struct UpdateTimes {
+    double tlas_ms = 0.0, upload_ms = 0.0;
+  };
+  UpdateTimes set_instances(const std::vector<InstancePlacement>& instances);
+  const std::vector<DevInstance>& instances() const { return instance_records_; }
+  const ClBuffer<DevInstance>& instance_buffer() const { return instances_; }
+  const Tlas& tlas() const { return tlas_; }
+  const DevSubScenes::Span& sub_scene(size_t i) const { return sub_scenes_.spans.at(i); }
+  size_t sub_scene_count() const { return sub_scenes_.spans.size(); }
 
   std::vector<DevHit> closest(const std::vector<DevRay>& rays);
   std::vector<zk_u32> occluded(const std::vector<DevRay>& rays);
@@ -50,9 +73,13 @@ class RayTracer {
   int packet_width_;
   Kernel closest_kernel_;
   Kernel any_kernel_;
-  ClBuffer<DevKdNode> nodes_;
-  ClBuffer<DevPrimitive> leaf_primitives_;  // Wald records in leaf order (flatten_leaf_primitives)
-  DevKdInfo info_;
+  DevSubScenes sub_scenes_;                 // spans kept; nodes and leaves live on the device
+  ClBuffer<DevKdNode> nodes_;               // every sub-scene's tree
+  ClBuffer<DevPrimitive> leaf_primitives_;  // Wald records in leaf order (flatten_sub_scenes)
+  std::vector<DevInstance> instance_records_;
+  Tlas tlas_;
+  ClBuffer<DevInstance> instances_;
+  ClBuffer<DevTlasNode> tlas_nodes_;
   ClBuffer<DevRay> rays_;
   ClBuffer<DevHit> hits_;
   ClBuffer<zk_u32> occluded_;

@@ -59,6 +59,25 @@ double event_ms(cl_event e) {
   return static_cast<double>(end - start) * 1e-6;
 }
 
+// The static geometry (world space) and every sub-scene (its own space), baked.
+std::vector<SceneGeometry> bake_all(const Scene& scene) {
+  std::vector<SceneGeometry> out;
+  out.push_back(bake_scene_geometry(scene));
+  for (const SubScene& sub : scene.sub_scenes)
+    out.push_back(bake_geometry(sub.meshes, sub.spheres, scene.source + " (sub-scene '" + sub.name + "')"));
+  return out;
+}
+
+std::vector<SubSceneAccel> build_accels(const std::vector<SceneGeometry>& geometry,
+                                        std::vector<KdBuildStats>* stats) {
+  std::vector<SubSceneAccel> out;
+  for (const SceneGeometry& g : geometry) {
+    out.push_back(build_sub_scene_accel(g.mesh, g.spheres));
+    stats->push_back(out.back().tree.stats);
+  }
+  return out;
+}
+
 }  // namespace
 
 const char* stage_name(Stage s) {
@@ -71,36 +90,42 @@ Renderer::Renderer(ClContext& cl, const Scene& scene) try
     : cl_(cl),
       camera_(scene.camera),
       light_records_(flatten_lights(scene.lights, scene.source)),
-      geometry_(bake_scene_geometry(scene)),
-      tree_(build_kdtree(geometry_.mesh, geometry_.spheres)),
-      tracer_(cl, flatten_primitives(geometry_.mesh, geometry_.spheres), tree_),
+      material_count_(scene.materials.size()),
+      geometry_(bake_all(scene)),
+      tracer_(cl, build_accels(geometry_, &tree_stats_)),
       generate_(cl.program(), "generate_camera_rays"),
       shade_(cl.program(), "shade_surface"),
       accumulate_(cl.program(), "accumulate"),
       resolve_(cl.program(), "resolve") {
-  if (geometry_.primitive_count() == 0) throw InputError(scene.source, "the scene has nothing to draw");
-  ray_epsilon_ = 1e-4f * std::max(1e-6f, 0.5f * glm::length(tree_.bounds.extent()));
-
-  // The shading data, indexed by primitive id as the kd-tree numbers them.
-  const Mesh& m = geometry_.mesh;
+  // The shading data of every sub-scene, concatenated in the order flatten_sub_scenes
+  // numbers them: vertices, triangles (their vertex indices rebased), spheres, materials.
   std::vector<zk_f4> p, n, s;
-  for (const Vec3& v : m.positions) p.push_back(f4(v));
-  for (const Vec3& v : m.normals) n.push_back(f4(v));
-  for (const Sphere3& sp : geometry_.spheres) s.push_back(f4(sp.center, sp.radius));
-  std::vector<Vec2> uv = m.uvs.empty() ? std::vector<Vec2>(m.positions.size(), Vec2(0.0f)) : m.uvs;
+  std::vector<Vec2> uv;
   std::vector<glm::uvec4> tris;
-  for (const glm::uvec3& t : m.triangles) tris.emplace_back(t, 0u);
+  std::vector<zk_u32> material;
+  for (const SceneGeometry& g : geometry_) {
+    const uint32_t base = static_cast<uint32_t>(p.size());
+    for (const Vec3& v : g.mesh.positions) p.push_back(f4(v));
+    for (const Vec3& v : g.mesh.normals) n.push_back(f4(v));
+    for (size_t i = 0; i < g.mesh.positions.size(); ++i) uv.push_back(g.mesh.uvs.empty() ? Vec2(0.0f) : g.mesh.uvs[i]);
+    for (const glm::uvec3& t : g.mesh.triangles) tris.emplace_back(t + glm::uvec3(base), 0u);
+    for (const Sphere3& sp : g.spheres) s.push_back(f4(sp.center, sp.radius));
+    material.insert(material.end(), g.material.begin(), g.material.end());
+  }
   positions_.upload(cl_, p);
   normals_.upload(cl_, n);
   spheres_.upload(cl_, s);
   uvs_.upload(cl_, uv);
   triangles_.upload(cl_, tris);
-  prim_material_.upload(cl_, geometry_.material);
+  prim_material_.upload(cl_, material);
+  geometry_ = {};
   materials_.upload(cl_, flatten_materials(scene.materials));
   const DevTextureSet textures = flatten_textures(scene.textures);
   textures_.upload(cl_, textures.descriptors);
   texels_.upload(cl_, textures.texels);
   lights_.upload(cl_, light_records_);
+  set_instances(scene.instances);
+  if (tracer_.tlas().bounds.empty()) throw InputError(scene.source, "the scene has nothing to draw");
 } catch (const DeviceMemoryError& e) {
   throw InputError(scene.source, std::string("the scene does not fit the device: ") + e.what());
 }
@@ -139,7 +164,7 @@ void Renderer::trace_depth(FrameWork& work, zk_u32 depth, zk_u32 count) {
     ZK_CL_CHECK(clEnqueueWriteBuffer(cl_.queue(), counters_.mem(), CL_FALSE, 0, sizeof zeros, zeros, 0, nullptr,
                                      nullptr));
     shade_.set_args(first, end, queue.rays, queue.hits, queue.paths, work.frame, positions_, normals_, uvs_, triangles_,
-                    spheres_, prim_material_, materials_, textures_, texels_, lights_, shadow_rays_, shadow_info_,
+                    spheres_, prim_material_, tracer_.instance_buffer(), materials_, textures_, texels_, lights_, shadow_rays_, shadow_info_,
                     sums_, next.rays, next.paths, counters_);
     shade_.run(cl_, end - first, 64, work.timed(Stage::kShadeSurface));
     zk_u32 counts[2] = {0, 0};
@@ -156,6 +181,25 @@ void Renderer::trace_depth(FrameWork& work, zk_u32 depth, zk_u32 count) {
   }
   if (depth > 0) work.stats.secondary_rays += count;
   work.stats.max_depth_reached = std::max(work.stats.max_depth_reached, static_cast<int>(depth));
+}
+
+RayTracer::UpdateTimes Renderer::set_instances(const std::vector<Instance>& instances) {
+  std::vector<InstancePlacement> placed;
+  placed.reserve(instances.size() + 1);
+  placed.push_back(InstancePlacement{});  // the static geometry, where it was baked
+  for (const Instance& i : instances) {
+    if (i.sub_scene + 1 >= tracer_.sub_scene_count())
+      throw Error("instance '" + i.name + "': sub-scene " + std::to_string(i.sub_scene) + " does not exist");
+    if (i.material >= static_cast<int>(material_count_))
+      throw Error("instance '" + i.name + "': material " + std::to_string(i.material) + " does not exist");
+    placed.push_back({i.sub_scene + 1, i.world_from_object, i.material >= 0 ? static_cast<zk_u32>(i.material)
+                                                                             : ZK_NO_MATERIAL});
+  }
+  const RayTracer::UpdateTimes times = tracer_.set_instances(placed);
+  // Secondary rays leave surfaces this far: a scale-relative epsilon of the whole scene.
+  const Bounds3& b = tracer_.tlas().bounds;
+  ray_epsilon_ = 1e-4f * std::max(1e-6f, b.empty() ? 0.0f : 0.5f * glm::length(b.extent()));
+  return times;
 }
 
 std::vector<float> Renderer::render(const RenderSettings& settings, RenderStats* stats_out,
@@ -182,7 +226,7 @@ std::vector<float> Renderer::render(const RenderSettings& settings, RenderStats*
   frame.seed = settings.seed;
   frame.light_count = static_cast<zk_u32>(light_records_.size());
   frame.area_samples = static_cast<zk_u32>(std::max(1, settings.area_light_samples));
-  frame.triangle_count = static_cast<zk_u32>(geometry_.mesh.triangle_count());
+  frame.instance_count = static_cast<zk_u32>(tracer_.instances().size());
   frame.ray_epsilon = ray_epsilon_;
 
   frame.max_depth = static_cast<zk_u32>(std::max(0, settings.max_depth));

@@ -46,14 +46,22 @@ struct RenderStats {
 
 class Renderer {
  public:
+  // Bakes the static geometry and every sub-scene, builds their trees (once), uploads, and
+  // places the scene's instances.
   Renderer(ClContext& cl, const Scene& scene);
+
+  // Moving content, every frame: the scene's instances where they are now (the same
+  // sub-scenes as at construction; the static geometry stays put). Rebuilds the top level.
+  RayTracer::UpdateTimes set_instances(const std::vector<Instance>& instances);
+  void set_camera(const Camera& camera) { camera_ = camera; }
 
   // Linear RGB, rows top to bottom, width × height of `settings`. `progress`, when given, is
   // called after every batch with the fraction of camera rays done.
   std::vector<float> render(const RenderSettings& settings, RenderStats* stats = nullptr,
                             const std::function<void(double)>& progress = {});
 
-  const KdBuildStats& tree_stats() const { return tree_.stats; }
+  // The kd-tree of the static geometry (sub-scene 0) and of each sub-scene after it.
+  const std::vector<KdBuildStats>& tree_stats() const { return tree_stats_; }
 
   // Device memory a frame's queues may take (0: the default, a quarter of the device's
   // memory and at most its largest allocation). A frame never needs more: camera rays come
@@ -64,8 +72,9 @@ class Renderer {
   ClContext& cl_;
   Camera camera_;
   std::vector<DevLight> light_records_;
-  SceneGeometry geometry_;
-  KdTree tree_;
+  size_t material_count_ = 0;
+  std::vector<SceneGeometry> geometry_;  // static, then each sub-scene (released once uploaded)
+  std::vector<KdBuildStats> tree_stats_;
   RayTracer tracer_;
   float ray_epsilon_ = 0.0f;
 

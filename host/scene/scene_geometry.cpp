@@ -7,27 +7,30 @@
 
 namespace zrak {
 
-SceneGeometry bake_scene_geometry(const Scene& scene) {
+SceneGeometry bake_scene_geometry(const Scene& scene) { return bake_geometry(scene.meshes, scene.spheres, scene.source); }
+
+SceneGeometry bake_geometry(const std::vector<MeshObject>& meshes, const std::vector<Sphere>& spheres,
+                            const std::string& source) {
   SceneGeometry g;
-  g.mesh.source = scene.source;
+  g.mesh.source = source;
   size_t triangles = 0;
-  for (const MeshObject& o : scene.meshes) triangles += o.mesh.triangle_count();
-  if (triangles + scene.spheres.size() >= std::numeric_limits<uint32_t>::max())
-    throw Error(scene.source + ": " + std::to_string(triangles + scene.spheres.size()) +
+  for (const MeshObject& o : meshes) triangles += o.mesh.triangle_count();
+  if (triangles + spheres.size() >= std::numeric_limits<uint32_t>::max())
+    throw Error(source + ": " + std::to_string(triangles + spheres.size()) +
                 " primitives: more than 32-bit ids can number");
   const bool any_uvs = [&] {
-    for (const MeshObject& o : scene.meshes)
+    for (const MeshObject& o : meshes)
       if (!o.mesh.uvs.empty()) return true;
     return false;
   }();
 
-  for (size_t oi = 0; oi < scene.meshes.size(); ++oi) {
-    const MeshObject& o = scene.meshes[oi];
+  for (size_t oi = 0; oi < meshes.size(); ++oi) {
+    const MeshObject& o = meshes[oi];
     const glm::mat4& m = o.world_from_object;
     const glm::mat3 linear(m);
     const float det = glm::determinant(linear);
     if (!(std::fabs(det) > 0.0f) || !std::isfinite(det))
-      throw Error(scene.source + ": object '" + o.name + "': its transform is singular (determinant " +
+      throw Error(source + ": object '" + o.name + "': its transform is singular (determinant " +
                   std::to_string(det) + ")");
     const glm::mat3 normal_from_object = glm::transpose(glm::inverse(linear));
     ZK_ASSERT(o.triangle_material.empty() || o.triangle_material.size() == o.mesh.triangle_count(),
@@ -54,11 +57,11 @@ SceneGeometry bake_scene_geometry(const Scene& scene) {
     g.mesh.degenerate_count += o.mesh.degenerate_count;
   }
 
-  for (size_t si = 0; si < scene.spheres.size(); ++si) {
-    const Sphere& s = scene.spheres[si];
+  for (size_t si = 0; si < spheres.size(); ++si) {
+    const Sphere& s = spheres[si];
     g.spheres.push_back({s.center, s.radius});
     g.material.push_back(s.material);
-    g.object.push_back(static_cast<uint32_t>(scene.meshes.size() + si));
+    g.object.push_back(static_cast<uint32_t>(meshes.size() + si));
   }
   return g;
 }

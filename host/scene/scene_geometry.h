@@ -1,10 +1,11 @@
-// A scene's geometry as the kd-tree sees it: every mesh object in world space in one mesh,
-// the spheres, and per primitive its material — triangles first, then spheres, the ids
-// build_kdtree(mesh, spheres) gives them. Until moving content (sub-scenes with their own
-// trees, placed by instances) exists, mesh objects are baked with their world_from_object.
+// Geometry as a kd-tree sees it: mesh objects baked by their world_from_object into one
+// mesh, the spheres, and per primitive its material — triangles first, then spheres, the
+// ids build_kdtree(mesh, spheres) gives them. The scene's static geometry is baked into world
+// space; a sub-scene's into its own space (its instances place it).
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "host/accel/primitive.h"
@@ -25,6 +26,8 @@ struct SceneGeometry {
 // Positions by world_from_object, normals by its inverse transpose (renormalised); a mirroring
 // transform (negative determinant) keeps triangles facing the same way by swapping two
 // vertices. Throws Error when a transform is singular or the ids would not fit 32 bits.
-SceneGeometry bake_scene_geometry(const Scene& scene);
+SceneGeometry bake_scene_geometry(const Scene& scene);  // Scene::meshes and Scene::spheres
+SceneGeometry bake_geometry(const std::vector<MeshObject>& meshes, const std::vector<Sphere>& spheres,
+                            const std::string& source);
 
 }  // namespace zrak

@@ -176,6 +176,43 @@ typedef struct DevKdInfo {
 } DevKdInfo;        /* total: 32 bytes */
 
 /* ---------------------------------------------------------------------------------------
+ * Two levels (DESIGN §1): sub-scenes, each with its own kd-tree in its own space, placed by
+ * instances; a small BVH over the instances' world bounds, rebuilt every frame. A ray is
+ * transformed into a sub-scene's space on entry (its direction is not renormalised, so t
+ * means the same in both spaces). A hit's id is the instance's id_base + the primitive's
+ * id in its sub-scene: unique per instanced primitive, and instances are in id_base order.
+ * ------------------------------------------------------------------------------------- */
+#define ZK_TLAS_MAX_DEPTH 64
+#define ZK_NO_MATERIAL 0xFFFFFFFFu
+#define ZK_INSTANCE_MIRRORED 1u
+
+typedef struct DevInstance {
+  zk_f4 object_from_world[3]; /* offset   0: rows of the affine map world → object: x_i = row_i.xyz · p + row_i.w */
+  zk_f4 bounds_min;           /* offset  48: the sub-scene's bounds in its own space; w = pad */
+  zk_f4 bounds_max;           /* offset  64: w = pad */
+  zk_u32 node_base;           /* offset  80: the sub-scene tree's root in the node buffer */
+  zk_u32 leaf_base;           /* offset  84: its first leaf record in the leaf buffer */
+  zk_u32 id_base;             /* offset  88: hit ids of this instance are id_base + local id */
+  zk_u32 prim_base;           /* offset  92: the sub-scene's first primitive in the per-primitive arrays */
+  zk_u32 tri_base;            /* offset  96: its first triangle in the triangle array */
+  zk_u32 tri_count;           /* offset 100: local ids below this are triangles, the rest spheres */
+  zk_u32 sphere_base;         /* offset 104: its first sphere in the sphere array */
+  zk_u32 material;            /* offset 108: material for all its primitives, or ZK_NO_MATERIAL */
+  zk_u32 flags;               /* offset 112: ZK_INSTANCE_MIRRORED when the transform mirrors */
+  zk_u32 pad0;                /* offset 116 */
+  zk_u32 pad1;                /* offset 120 */
+  zk_u32 pad2;                /* offset 124 */
+} DevInstance;                /* total: 128 bytes */
+
+/* Top-level BVH node. Interior nodes have count 0 and their first child next to them; a
+ * leaf holds one instance (first = its index, count = 1). Only an empty root (a scene with
+ * nothing in it) has min > max. */
+typedef struct DevTlasNode {
+  zk_f4 bounds_min; /* offset  0: xyz; w = interior: index of the second child | leaf: first instance (uint bits) */
+  zk_f4 bounds_max; /* offset 16: xyz; w = 0 for an interior node | leaf: instance count (uint bits) */
+} DevTlasNode;      /* total: 32 bytes */
+
+/* ---------------------------------------------------------------------------------------
  * The renderer's records (kernels/stages/, host/render/renderer.h).
  * ------------------------------------------------------------------------------------- */
 #define ZK_LIGHT_POINT 0u
@@ -204,7 +241,7 @@ typedef struct DevFrame {
   zk_u32 seed;        /* offset 108 */
   zk_u32 light_count; /* offset 112 */
   zk_u32 area_samples;     /* offset 116: for lights whose own count is 0 */
-  zk_u32 triangle_count;   /* offset 120: primitive ids below this are triangles, the rest spheres */
+  zk_u32 instance_count;   /* offset 120: instances in the scene (hit ids decode through them) */
   zk_f32 ray_epsilon;      /* offset 124: offset of secondary rays off a surface, world units */
   zk_u32 max_depth;        /* offset 128: reflections/refractions after the camera ray */
   zk_u32 glossy_samples;   /* offset 132: rays in a glossy cone (at the camera ray's hit; deeper: 1) */
@@ -286,6 +323,25 @@ typedef struct DevShadowInfo {
   S(DevKdInfo, 32, 16)              \
   F(DevKdInfo, bounds_min, 0)       \
   F(DevKdInfo, bounds_max, 16)      \
+  S(DevInstance, 128, 16)           \
+  F(DevInstance, object_from_world, 0) \
+  F(DevInstance, bounds_min, 48)    \
+  F(DevInstance, bounds_max, 64)    \
+  F(DevInstance, node_base, 80)     \
+  F(DevInstance, leaf_base, 84)     \
+  F(DevInstance, id_base, 88)       \
+  F(DevInstance, prim_base, 92)     \
+  F(DevInstance, tri_base, 96)      \
+  F(DevInstance, tri_count, 100)    \
+  F(DevInstance, sphere_base, 104)  \
+  F(DevInstance, material, 108)     \
+  F(DevInstance, flags, 112)        \
+  F(DevInstance, pad0, 116)         \
+  F(DevInstance, pad1, 120)         \
+  F(DevInstance, pad2, 124)         \
+  S(DevTlasNode, 32, 16)            \
+  F(DevTlasNode, bounds_min, 0)     \
+  F(DevTlasNode, bounds_max, 16)    \
   S(DevLight, 64, 16)               \
   F(DevLight, position, 0)          \
   F(DevLight, color, 16)            \
@@ -304,7 +360,7 @@ typedef struct DevShadowInfo {
   F(DevFrame, seed, 108)            \
   F(DevFrame, light_count, 112)     \
   F(DevFrame, area_samples, 116)    \
-  F(DevFrame, triangle_count, 120)  \
+  F(DevFrame, instance_count, 120)  \
   F(DevFrame, ray_epsilon, 124)     \
   F(DevFrame, max_depth, 128)       \
   F(DevFrame, glossy_samples, 132)  \

@@ -1,16 +1,17 @@
 /* intersect_closest — the closest hit of each ray.
- * Reads:  rays[count] (DevRay: origin, tmin, direction, tmax), the kd-tree (nodes, Wald
- *         records in leaf order, bounds).
- * Writes: hits[count] (DevHit: t, triangle id or ZK_MISS, barycentric u, v).
+ * Reads:  rays[count] (DevRay: origin, tmin, direction, tmax); the scene's two levels: the
+ *         instance BVH, the instances, every sub-scene's kd-tree nodes and Wald records.
+ * Writes: hits[count] (DevHit: t, instanced primitive id or ZK_MISS, barycentric u, v).
  * Work:   one work item per ZK_PACKET_WIDTH rays (1 on GPUs, a SIMD packet on CPUs).
  * Next stage: shading (the renderer) or the caller reading hits (`zrak trace`). */
 __kernel void intersect_closest(__global const DevRay* rays, __global DevHit* hits, uint count,
-                                __global const DevKdNode* nodes, __global const DevPrimitive* leaf_tris, DevKdInfo info) {
+                                __global const DevTlasNode* tlas, __global const DevInstance* instances,
+                                __global const DevKdNode* nodes, __global const DevPrimitive* leaves) {
 #if ZK_PACKET_WIDTH > 1
   const uint first = get_global_id(0) * ZK_PACKET_WIDTH;
   if (first >= count) return;
   const ZkPacket p = zk_load_packet(rays, first, count);
-  const ZkPacketHit h = zk_kd_traverse_packet(nodes, leaf_tris, info, &p, 0);
+  const ZkPacketHit h = zk_scene_traverse_packet(tlas, instances, nodes, leaves, &p, 0);
   float t[ZK_PACKET_WIDTH], u[ZK_PACKET_WIDTH], v[ZK_PACKET_WIDTH];
   uint id[ZK_PACKET_WIDTH];
   zk_pstore(h.t, 0, t), zk_pstore(h.u, 0, u), zk_pstore(h.v, 0, v), zk_pstore(h.id, 0, id);
@@ -22,6 +23,6 @@ __kernel void intersect_closest(__global const DevRay* rays, __global DevHit* hi
 #else
   const uint i = get_global_id(0);
   if (i >= count) return;
-  hits[i] = zk_kd_traverse(nodes, leaf_tris, info, rays[i], 0);
+  hits[i] = zk_scene_traverse(tlas, instances, nodes, leaves, rays[i], 0);
 #endif
 }

@@ -1,7 +1,8 @@
 /* shade_surface — DESIGN §5's direct light at each path ray's closest hit.
  * Reads:  rays, hits, paths [first, end) (a chunk of the path queue); the scene's shading
- *         data (positions, normals, uvs and vertex indices of triangles; spheres; a material
- *         per primitive), materials, textures, lights, the frame.
+ *         data (every sub-scene's positions, normals, uvs and vertex indices of triangles;
+ *         spheres; a material per primitive), the instances, materials, textures, lights,
+ *         the frame.
  * Writes: the ambient term (and the background for misses) straight into pixel sums; one
  *         shadow ray per point light and S per area light into the shadow queue (an atomic
  *         counter hands out slots), each carrying what it adds if nothing blocks it.
@@ -26,6 +27,7 @@ __kernel void shade_surface(uint first, uint end, __global const DevRay* rays, _
                             __global const float4* positions, __global const float4* normals,
                             __global const float2* uvs, __global const uint4* triangles,
                             __global const float4* spheres, __global const uint* prim_material,
+                            __global const DevInstance* instances,
                             __global const DevMaterial* materials, __global const DevTexture* textures,
                             __global const float* texels, __global const DevLight* lights,
                             __global DevRay* shadow_rays, __global DevShadowInfo* shadow_info,
@@ -50,19 +52,27 @@ __kernel void shade_surface(uint first, uint end, __global const DevRay* rays, _
   const float3 d = ray.dir_tmax.xyz;
   const float3 p = ray.org_tmin.xyz + hit.t * d;
 
-  /* Geometric and shading normal, both turned to face the incoming ray; texture coordinates. */
+  /* The instance hit and the primitive in its sub-scene (DevInstance). Normals go from the
+   * sub-scene's space to the world by the inverse transpose, each vertex's normalised before
+   * they are interpolated (as baking static geometry does). Geometric and shading normal are
+   * then turned to face the incoming ray; texture coordinates interpolated. */
+  __global const DevInstance* inst = instances + zk_find_instance(instances, frame.instance_count, hit.id);
+  const uint prim = hit.id - inst->id_base;
   float3 ng, ns;
   float2 uv = (float2)(0.0f);
-  if (hit.id < frame.triangle_count) {
-    const uint4 tri = triangles[hit.id];
+  if (prim < inst->tri_count) {
+    const uint4 tri = triangles[inst->tri_base + prim];
     const float3 p0 = positions[tri.x].xyz, p1 = positions[tri.y].xyz, p2 = positions[tri.z].xyz;
-    ng = cross(p1 - p0, p2 - p0);
+    ng = zk_normal_to_world(inst, cross(p1 - p0, p2 - p0));
+    if (inst->flags & ZK_INSTANCE_MIRRORED) ng = -ng; /* a mirror turns the winding over */
     const float w0 = 1.0f - hit.u - hit.v;
-    ns = w0 * normals[tri.x].xyz + hit.u * normals[tri.y].xyz + hit.v * normals[tri.z].xyz;
+    ns = w0 * zk_world_vertex_normal(inst, normals[tri.x].xyz) + hit.u * zk_world_vertex_normal(inst, normals[tri.y].xyz) +
+         hit.v * zk_world_vertex_normal(inst, normals[tri.z].xyz);
     if (!(dot(ns, ns) > 0.0f)) ns = ng;
     uv = w0 * uvs[tri.x] + hit.u * uvs[tri.y] + hit.v * uvs[tri.z];
   } else {
-    ng = p - spheres[hit.id - frame.triangle_count].xyz;
+    const float3 centre = spheres[inst->sphere_base + prim - inst->tri_count].xyz;
+    ng = zk_normal_to_world(inst, zk_to_object_point(inst, p) - centre);
     ns = ng;
   }
   ng = normalize(ng);
@@ -72,7 +82,8 @@ __kernel void shade_surface(uint first, uint end, __global const DevRay* rays, _
   if (dot(ns, d) > 0.0f) ns = -ns;
   const float3 v = -normalize(d);
 
-  __global const DevMaterial* m = materials + prim_material[hit.id];  /* read fields, not 432 bytes */
+  const uint material = inst->material != ZK_NO_MATERIAL ? inst->material : prim_material[inst->prim_base + prim];
+  __global const DevMaterial* m = materials + material; /* read fields, not 432 bytes */
   const float3 kd_c = zk_material_scalar(m->kd, textures, texels, uv) * zk_material_rgb(m->color, textures, texels, uv);
   const float ks = zk_material_scalar(m->ks, textures, texels, uv);
   const float shininess = zk_material_scalar(m->shininess, textures, texels, uv);
