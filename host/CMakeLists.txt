@@ -12,6 +12,7 @@ add_library(zrak_core STATIC
   scene/scene_json.cpp
   scene/scene.cpp
   scene/scene_file.cpp
+  scene/animated_scene.cpp
   scene/scene_geometry.cpp
   scene/material.cpp
   scene/aff.cpp

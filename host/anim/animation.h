@@ -104,6 +104,8 @@ class Character {
   void play(size_t clip);              // loops clips[clip]; throws Error when out of range
   void play(const std::string& name);  // by name; throws Error naming the clips there are
   void cycle_all();                    // clips 0, 1, 2, … each once, then again
+  bool cycling() const { return cycle_; }
+  size_t playing() const { return playing_; }  // the clip play() chose
 
   // Which clip shows at `seconds` and how far into it.
   struct ClipTime {

@@ -88,6 +88,7 @@ const char* stage_name(Stage s) {
 
 Renderer::Renderer(ClContext& cl, const Scene& scene) try
     : cl_(cl),
+      source_(scene.source),
       camera_(scene.camera),
       light_records_(flatten_lights(scene.lights, scene.source)),
       material_count_(scene.materials.size()),
@@ -181,6 +182,11 @@ void Renderer::trace_depth(FrameWork& work, zk_u32 depth, zk_u32 count) {
   }
   if (depth > 0) work.stats.secondary_rays += count;
   work.stats.max_depth_reached = std::max(work.stats.max_depth_reached, static_cast<int>(depth));
+}
+
+void Renderer::set_lights(const std::vector<Light>& lights) {
+  light_records_ = flatten_lights(lights, source_);
+  lights_.upload(cl_, light_records_);
 }
 
 RayTracer::UpdateTimes Renderer::set_instances(const std::vector<Instance>& instances) {

@@ -54,6 +54,7 @@ class Renderer {
   // sub-scenes as at construction; the static geometry stays put). Rebuilds the top level.
   RayTracer::UpdateTimes set_instances(const std::vector<Instance>& instances);
   void set_camera(const Camera& camera) { camera_ = camera; }
+  void set_lights(const std::vector<Light>& lights);
 
   // Linear RGB, rows top to bottom, width × height of `settings`. `progress`, when given, is
   // called after every batch with the fraction of camera rays done.
@@ -70,6 +71,7 @@ class Renderer {
 
  private:
   ClContext& cl_;
+  std::string source_;
   Camera camera_;
   std::vector<DevLight> light_records_;
   size_t material_count_ = 0;

@@ -746,14 +746,15 @@ glm::dmat4 AffScene::world_from_transform(size_t index, double seconds) const {
 }
 
 void AffScene::apply(double seconds, Scene& target) const {
-  ZK_ASSERT(target.instances.size() == scene.instances.size(), "the scene is this AFF scene");
   // Parents come before children, so one pass evaluates every chain once.
   std::vector<glm::dmat4> world(transforms.size());
   for (size_t i = 0; i < transforms.size(); ++i) {
     const AffTransform& t = transforms[i];
     const glm::dmat4 parent = t.parent < 0 ? glm::dmat4(1.0) : world[size_t(t.parent)];
     world[i] = parent * parent_from_transform(i, seconds);
-    if (t.instance >= 0) target.instances[size_t(t.instance)].world_from_object = glm::mat4(world[i]);
+    if (t.instance < 0) continue;
+    ZK_ASSERT(size_t(t.instance) < target.instances.size(), "the scene is this AFF scene (or a copy of it)");
+    target.instances[size_t(t.instance)].world_from_object = glm::mat4(world[i]);
   }
 
   // The camera looks down its local −z with +y up (format doc §5.6).

@@ -1,4 +1,4 @@
-add_executable(zrak main.cpp trace.cpp render.cpp bench.cpp bench_scene.cpp)
+add_executable(zrak main.cpp trace.cpp render.cpp bench.cpp bench_scene.cpp animate.cpp)
 target_link_libraries(zrak PRIVATE zrak_cl CLI11::CLI11)
 if(TARGET zrak_embree)
   target_link_libraries(zrak PRIVATE zrak_embree)

@@ -3,6 +3,8 @@
 
 #include <string>
 
+#include "host/scene/scene.h"
+
 namespace zrak::cli {
 
 struct TraceOptions {
@@ -18,8 +20,22 @@ struct RenderOptions {
   int spp = -1, area_samples = -1, glossy_samples = -1, depth = -1, tile = -1;
   long long seed = -1;
   bool preview = false;  // colour × |N·V| only (host/render/preview.h)
+  bool has_time = false;  // --time: one frame of an animated scene at `time` seconds
+  double time = 0.0;
+  std::string frames;     // --frames A:B (or all): a sequence, `out` a pattern with %d
 };
 int run_render(const RenderOptions& o);
+// Scene settings with the options' overrides.
+RenderSettings settings_for(const Scene& scene, const RenderOptions& o);
+// --time / --frames (animate.cpp).
+int run_render_animation(const RenderOptions& o);
+
+struct BartOptions {
+  std::string input, out_dir, frames = "all", device, csv;
+  int width = 0, height = 0;
+  bool rebuild = false;  // also time one flat kd-tree rebuilt per frame
+};
+int run_bart(const BartOptions& o);
 
 int run_devices();
 

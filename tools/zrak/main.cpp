@@ -1,4 +1,4 @@
-// zrak — command-line entry: devices, render, trace, bench.
+// zrak — command-line entry: devices, render, bart, trace, bench.
 #include <CLI/CLI.hpp>
 
 #include <charconv>
@@ -53,7 +53,23 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--tile", render.tile, "Tile size in pixels")->check(CLI::Range(8, 1024));
   render_cmd->add_option("--seed", render.seed, "Random seed")->check(CLI::Range(0LL, 4294967295LL));
   render_cmd->add_flag("--preview", render.preview, "Material colour × |N·V| only, no lights");
+  CLI::Option* time_opt = render_cmd->add_option("--time", render.time,
+      "Animated scenes (AFF, characters): render the frame at T seconds");
+  CLI::Option* frames_opt = render_cmd->add_option("--frames", render.frames,
+      "Animated scenes: render frames A:B (or all) to -o DIR/frame_%04d.png");
+  time_opt->excludes(frames_opt);
   render_cmd->add_option("--device", render.device, "Device index or name substring (default: ZRAK_DEVICE, then the first GPU)");
+
+  zrak::cli::BartOptions bart;
+  std::string bart_size;
+  CLI::App* bart_cmd = app.add_subcommand("bart", "Render a BART animated scene's frames in order, timing update and render");
+  bart_cmd->add_option("input", bart.input, "The scene's root AFF file")->required();
+  bart_cmd->add_option("--size", bart_size, "Image size WxH (default: the scene's)");
+  bart_cmd->add_option("--frames", bart.frames, "Frames to render: all, A:B or N (default all)");
+  bart_cmd->add_option("--out", bart.out_dir, "Write every frame as DIR/frame_NNNN.png");
+  bart_cmd->add_option("--csv", bart.csv, "Write per-frame times to this CSV file");
+  bart_cmd->add_flag("--rebuild", bart.rebuild, "Also time one flat kd-tree rebuilt per frame (for comparison)");
+  bart_cmd->add_option("--device", bart.device, "Device index or name substring");
 
   zrak::cli::TraceOptions trace;
   CLI::App* trace_cmd = app.add_subcommand("trace", "Trace rays from a file against a mesh (the ray-query interface)");
@@ -87,7 +103,15 @@ int main(int argc, char** argv) {
                   << " (e.g. 1024x768)\n";
         return 2;
       }
+      render.has_time = time_opt->count() > 0;
       return zrak::cli::run_render(render);
+    }
+    if (bart_cmd->parsed()) {
+      if (!bart_size.empty() && !parse_size(bart_size, bart.width, bart.height)) {
+        std::cerr << "zrak bart: --size '" << bart_size << "' is not WxH with sides 1.." << kMaxImageSide << "\n";
+        return 2;
+      }
+      return zrak::cli::run_bart(bart);
     }
     if (trace_cmd->parsed()) return zrak::cli::run_trace(trace);
     if (bench_cmd->parsed()) {

@@ -4,8 +4,6 @@
 #include <cstdio>
 #include <string>
 
-#include <unistd.h>
-
 #include "host/cl/context.h"
 #include "host/core/file_io.h"
 #include "host/core/image_io.h"
@@ -13,6 +11,7 @@
 #include "host/render/renderer.h"
 #include "host/scene/scene_file.h"
 #include "tools/zrak/commands.h"
+#include "tools/zrak/progress.h"
 
 namespace zrak::cli {
 namespace {
@@ -23,14 +22,7 @@ double ms_between(std::chrono::steady_clock::time_point a, std::chrono::steady_c
 
 }  // namespace
 
-int run_render(const RenderOptions& o) {
-  using Clock = std::chrono::steady_clock;
-  check_writable_path(o.out);
-  const auto t0 = Clock::now();
-  const Scene scene = load_scene(o.input);
-  const auto t1 = Clock::now();
-  ClContext cl(select_device(o.device));
-
+RenderSettings settings_for(const Scene& scene, const RenderOptions& o) {
   RenderSettings settings = scene.settings;
   if (o.width > 0) settings.width = o.width, settings.height = o.height;
   if (o.spp > 0) settings.samples_per_pixel = o.spp;
@@ -39,6 +31,19 @@ int run_render(const RenderOptions& o) {
   if (o.depth >= 0) settings.max_depth = o.depth;
   if (o.tile > 0) settings.tile_size = o.tile;
   if (o.seed >= 0) settings.seed = static_cast<uint32_t>(o.seed);
+  return settings;
+}
+
+int run_render(const RenderOptions& o) {
+  if (o.has_time || !o.frames.empty()) return run_render_animation(o);
+  using Clock = std::chrono::steady_clock;
+  check_writable_path(o.out);
+  const auto t0 = Clock::now();
+  const Scene scene = load_scene(o.input);
+  const auto t1 = Clock::now();
+  ClContext cl(select_device(o.device));
+
+  const RenderSettings settings = settings_for(scene, o);
 
   if (o.preview) {
     const PreviewImage image = render_preview(cl, scene, settings.width, settings.height);
@@ -51,15 +56,7 @@ int run_render(const RenderOptions& o) {
   Renderer renderer(cl, scene);
   const auto t2 = Clock::now();
   RenderStats stats;
-  // A progress bar on a terminal (stderr), nothing when it is a file or a pipe.
-  const bool terminal = isatty(STDERR_FILENO) != 0;
-  const std::vector<float> rgb = renderer.render(settings, &stats, [&](double done) {
-    if (!terminal) return;
-    const int filled = static_cast<int>(done * 40.0 + 0.5);
-    std::fprintf(stderr, "\r  [%s%s] %3.0f%%", std::string(filled, '#').c_str(), std::string(40 - filled, ' ').c_str(),
-                 done * 100.0);
-    if (done >= 1.0) std::fprintf(stderr, "\n");
-  });
+  const std::vector<float> rgb = renderer.render(settings, &stats, [](double done) { show_progress(done); });
   write_image(o.out, settings.width, settings.height, rgb);
 
   const double device_ms = [&] {

@@ -1,0 +1,118 @@
+#include "host/scene/animated_scene.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+
+#include "host/accel/instances.h"
+#include "host/anim/character_import.h"
+#include "host/core/check.h"
+#include "host/scene/aff.h"
+#include "host/scene/scene_file.h"
+
+namespace zrak {
+namespace {
+
+constexpr double kCharacterFps = 30.0;  // frames a character's animation is cut into
+
+std::string lower_extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+// How long a character's animation runs before it repeats: its clip, or all of them.
+double cycle_seconds(const Character& c) {
+  if (c.clips.empty()) return 0.0;
+  if (c.cycling()) {
+    double total = 0.0;
+    for (const Clip& clip : c.clips) total += clip.duration;
+    return total;
+  }
+  return c.clips.at(c.playing()).duration;
+}
+
+}  // namespace
+
+AnimatedScene::AnimatedScene() = default;
+AnimatedScene::~AnimatedScene() = default;
+AnimatedScene::AnimatedScene(AnimatedScene&&) noexcept = default;
+AnimatedScene& AnimatedScene::operator=(AnimatedScene&&) noexcept = default;
+
+bool AnimatedScene::animated() const { return aff != nullptr || !characters.empty(); }
+
+double AnimatedScene::frame_time(int frame) const {
+  if (frame_count <= 1) return start_time;
+  return start_time + frame * (end_time - start_time) / (frame_count - 1);
+}
+
+void AnimatedScene::apply(double seconds) {
+  if (aff) aff->apply(seconds, scene);
+  for (const PlacedCharacter& pc : characters) {
+    const std::vector<glm::mat4> pose = pc.character.pose(seconds);
+    for (size_t p = 0; p < pc.part_node.size(); ++p)
+      scene.instances[pc.first_instance + p].world_from_object =
+          pc.world_from_character * pose[static_cast<size_t>(pc.part_node[p])];
+  }
+}
+
+void AnimatedScene::add_character(const std::string& name, const std::string& path,
+                                  const glm::mat4& world_from_character) {
+  PlacedCharacter pc;
+  pc.name = name;
+  pc.world_from_character = world_from_character;
+  CharacterParts parts;
+  pc.character = load_character(path, scene, &parts);
+  pc.part_node = parts.part_node;
+  pc.first_instance = scene.instances.size();
+  for (size_t p = 0; p < parts.parts.size(); ++p) {
+    Instance in;
+    in.name = name + "/" + parts.parts[p].name;
+    in.sub_scene = static_cast<uint32_t>(scene.sub_scenes.size());
+    scene.sub_scenes.push_back(std::move(parts.parts[p]));
+    scene.instances.push_back(in);
+  }
+  characters.push_back(std::move(pc));
+  apply(start_time);
+  const double seconds = cycle_seconds(characters.back().character);
+  if (seconds > 0.0 && start_time == 0.0 && end_time < seconds) {
+    end_time = seconds;
+    frame_count = std::max(frame_count, static_cast<int>(std::ceil(seconds * kCharacterFps)) + 1);
+  }
+}
+
+AnimatedScene load_animated_scene(const std::string& path) {
+  AnimatedScene a;
+  const std::string ext = lower_extension(path);
+  if (ext == ".aff") {
+    a.aff = std::make_unique<AffScene>(load_aff(path));
+    a.scene = std::move(a.aff->scene);
+    a.aff->scene = Scene{};
+    a.start_time = a.aff->start_time;
+    a.end_time = a.aff->end_time;
+    a.frame_count = a.aff->frame_count;
+    a.apply(a.start_time);
+    return a;
+  }
+  if (ext == ".ms3d" || ext == ".glb" || ext == ".gltf") {
+    a.scene.source = path;
+    a.add_character(std::filesystem::path(path).stem().string(), path, glm::mat4(1.0f));
+    // Frame the character as it stands at time 0, lit from above and in front.
+    Bounds3 bounds;
+    for (const Instance& in : a.scene.instances)
+      for (const MeshObject& m : a.scene.sub_scenes[in.sub_scene].meshes)
+        bounds.extend(transform_bounds(m.mesh.bounds(), in.world_from_object * m.world_from_object));
+    if (bounds.empty()) throw InputError(path, "the character has no triangles to draw");
+    a.scene.camera = camera_framing(bounds, Vec3(0.0f, -0.25f, -1.0f));
+    Light light;
+    light.name = "default";
+    light.position = bounds.center() + Vec3(0.3f, 1.5f, 1.2f) * (0.5f * glm::length(bounds.extent()));
+    a.scene.lights.push_back(light);
+    return a;
+  }
+  a.scene = load_scene(path);
+  return a;
+}
+
+}  // namespace zrak
