@@ -10,6 +10,7 @@
 #include "host/core/check.h"
 #include "host/scene/aff.h"
 #include "host/scene/scene_file.h"
+#include "host/scene/scene_json.h"
 
 namespace zrak {
 namespace {
@@ -58,12 +59,18 @@ void AnimatedScene::apply(double seconds) {
 }
 
 void AnimatedScene::add_character(const std::string& name, const std::string& path,
-                                  const glm::mat4& world_from_character) {
+                                  const glm::mat4& world_from_character, const std::string& clip, int clip_index,
+                                  bool cycle) {
   PlacedCharacter pc;
   pc.name = name;
   pc.world_from_character = world_from_character;
   CharacterParts parts;
   pc.character = load_character(path, scene, &parts);
+  if (!pc.character.clips.empty()) {
+    if (cycle) pc.character.cycle_all();
+    else if (!clip.empty()) pc.character.play(clip);
+    else if (clip_index >= 0) pc.character.play(static_cast<size_t>(clip_index));
+  }
   pc.part_node = parts.part_node;
   pc.first_instance = scene.instances.size();
   for (size_t p = 0; p < parts.parts.size(); ++p) {
@@ -109,6 +116,18 @@ AnimatedScene load_animated_scene(const std::string& path) {
     light.name = "default";
     light.position = bounds.center() + Vec3(0.3f, 1.5f, 1.2f) * (0.5f * glm::length(bounds.extent()));
     a.scene.lights.push_back(light);
+    return a;
+  }
+  if (ext == ".json") {
+    SceneFile file = load_scene_json_full(path);
+    a.scene = std::move(file.scene);
+    for (const CharacterSpec& c : file.characters) {
+      try {
+        a.add_character(c.name, c.model, c.world_from_object, c.clip, c.clip_index, c.cycle);
+      } catch (const Error& e) {
+        throw InputError(c.file, c.line, std::string("character '") + c.name + "': " + e.what());
+      }
+    }
     return a;
   }
   a.scene = load_scene(path);

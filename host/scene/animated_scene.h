@@ -54,15 +54,18 @@ class AnimatedScene {
   double frame_time(int frame) const;
   void apply(double seconds);
 
-  // Adds a character's parts to `scene` as sub-scenes + instances, posed at time 0.
-  void add_character(const std::string& name, const std::string& path, const glm::mat4& world_from_character);
+  // Adds a character's parts to `scene` as sub-scenes + instances, posed at the start time.
+  // It plays `clip` (a name; or clip_index when the name is empty; or the first clip) in a
+  // loop, or with `cycle` every clip in turn.
+  void add_character(const std::string& name, const std::string& path, const glm::mat4& world_from_character,
+                     const std::string& clip = "", int clip_index = -1, bool cycle = false);
 
   // The AFF animation behind `scene`, when it came from an AFF file.
   std::unique_ptr<AffScene> aff;
 };
 
-// .aff: BART; .ms3d, .glb, .gltf: a character alone, framed by the camera and lit; anything
-// else load_scene() reads: a static scene.
+// .aff: BART; .ms3d, .glb, .gltf: a character alone, framed by the camera and lit; .json:
+// the scene with its "characters"; anything else load_scene() reads: a static scene.
 AnimatedScene load_animated_scene(const std::string& path);
 
 }  // namespace zrak

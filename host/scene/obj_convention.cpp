@@ -26,8 +26,25 @@
 //   CircleLight    a disk light: centre = the area-weighted centroid of its triangles; normal =
 //                  their area-weighted mean normal (winding order); radius = the largest
 //                  distance of a vertex from the centre, measured in the disk's plane.
-//   BBox           a SubSceneBox named NAME without the suffix, with the object's bounds.
+//   BBox           a SubSceneBox named NAME without the suffix, with the object's bounds, and
+//                  the box of a sub-scene (below). Never drawn.
 //   (anything else) ignored, with one warning listing the names.
+//
+// Sub-scenes (the thesis's moving parts). A drawn (OBJ3D) object belongs to a box when all its
+// vertices lie inside the box, each coordinate within box.min - tol … box.max + tol, where
+// tol = 1e-4 × the box's diagonal (so a vertex written on the box's face counts as inside).
+// An object inside several boxes belongs to the one with the smallest volume (then the
+// smallest diagonal, then the first in the file): with nested boxes the innermost wins, and
+// boxes never nest as instances — every box is placed directly in the world. An object only
+// partly inside a box belongs to none. Each box with at least one object becomes
+//   - a SubScene named NAME (the box's name without the suffix) holding its objects as
+//     MeshObjects, in file order, their vertices moved into box space: p - centre, with
+//     centre = the box's bounds' centre (world_from_object identity; normals unchanged);
+//   - an Instance named NAME placing it: world_from_object = translate(centre), material -1.
+// Sub-scenes and instances are in the order of the boxes in the file. A box holding no object
+// gets neither (a warning names it); it stays in sub_scene_boxes, which lists every box.
+// Objects in no box stay static (Scene::meshes, world space). Lights and boxes are never part
+// of a sub-scene, wherever they are. Materials are handled as for static objects.
 //
 // Light colour: the emission Ke of the material of the object's first part (its first `usemtl`)
 // when any component is > 0, else that material's Kd (so Kd is the intensity, as the thesis
@@ -44,6 +61,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+
+#include <glm/gtc/matrix_transform.hpp>
 
 #include "host/core/check.h"
 #include "host/core/log.h"
@@ -176,6 +195,21 @@ Light disk_light(const std::string& path, const std::string& name, const Mesh& m
   return light;
 }
 
+// All of `object` inside `box`, within 1e-4 of the box's diagonal.
+bool box_holds(const Bounds3& box, const Bounds3& object) {
+  const float tol = 1e-4f * glm::length(box.extent());
+  return glm::all(glm::greaterThanEqual(object.min, box.min - tol)) &&
+         glm::all(glm::lessThanEqual(object.max, box.max + tol));
+}
+
+// Smaller volume, then smaller diagonal; equal boxes are not smaller (the first one stays).
+bool smaller_box(const Bounds3& a, const Bounds3& b) {
+  const Vec3 ea = a.extent(), eb = b.extent();
+  const double va = double(ea.x) * ea.y * ea.z, vb = double(eb.x) * eb.y * eb.z;
+  if (va != vb) return va < vb;
+  return glm::length(ea) < glm::length(eb);
+}
+
 }  // namespace
 
 bool uses_obj_convention(const std::string& path) {
@@ -215,6 +249,7 @@ Scene load_obj_convention(const std::string& path) {
 
   // Each object by its suffix
   std::vector<MeshObject> drawn;
+  std::vector<Bounds3> drawn_box;  // per drawn object: its bounds
   std::vector<std::vector<uint32_t>> drawn_materials;  // Assimp indices per triangle
   std::vector<std::string> ignored;
   Bounds3 drawn_bounds, all_bounds;
@@ -245,6 +280,7 @@ Scene load_obj_convention(const std::string& path) {
       case Kind::kDrawn: {
         assimp_import::require_hittable(mesh);
         drawn_bounds.extend(bounds);
+        drawn_box.push_back(bounds);
         MeshObject m;
         m.name = base;
         m.mesh = std::move(mesh);
@@ -300,16 +336,58 @@ Scene load_obj_convention(const std::string& path) {
              " suffix: " + list);
   }
 
-  // Materials of the drawn objects, appended once
+  // Which box each drawn object belongs to (-1: none)
+  const auto& boxes = scene.sub_scene_boxes;
+  std::vector<int> owner(drawn.size(), -1);
+  for (size_t d = 0; d < drawn.size(); ++d) {
+    for (size_t b = 0; b < boxes.size(); ++b) {
+      if (!box_holds(boxes[b].bounds, drawn_box[d])) continue;
+      if (owner[d] < 0 || smaller_box(boxes[b].bounds, boxes[static_cast<size_t>(owner[d])].bounds))
+        owner[d] = static_cast<int>(b);
+    }
+  }
+  std::vector<int> sub_scene_of_box(boxes.size(), -1);
+  std::vector<std::string> empty_boxes;
+  for (size_t b = 0; b < boxes.size(); ++b) {
+    if (std::find(owner.begin(), owner.end(), static_cast<int>(b)) == owner.end()) {
+      empty_boxes.push_back(boxes[b].name);
+      continue;
+    }
+    sub_scene_of_box[b] = static_cast<int>(scene.sub_scenes.size());
+    SubScene sub;
+    sub.name = boxes[b].name;
+    scene.sub_scenes.push_back(std::move(sub));
+    Instance inst;
+    inst.name = boxes[b].name;
+    inst.sub_scene = static_cast<uint32_t>(sub_scene_of_box[b]);
+    inst.world_from_object = glm::translate(glm::mat4(1.0f), boxes[b].bounds.center());
+    scene.instances.push_back(std::move(inst));
+  }
+  if (!empty_boxes.empty()) {
+    std::string list;
+    for (const std::string& n : empty_boxes) list += (list.empty() ? "" : ", ") + n;
+    log_warn(path + ": " + std::to_string(empty_boxes.size()) +
+             " BBox object(s) hold no whole OBJ3D object and make no sub-scene: " + list);
+  }
+
+  // Materials of the drawn objects, appended once; each object to the static scene or its box
   std::vector<uint32_t> all;
   for (const auto& m : drawn_materials) all.insert(all.end(), m.begin(), m.end());
   const std::vector<uint32_t> mapped = append_model_materials(path, ai, all, scene);
   size_t next = 0;
-  for (MeshObject& m : drawn) {
+  for (size_t d = 0; d < drawn.size(); ++d) {
+    MeshObject& m = drawn[d];
     const auto first = mapped.begin() + long(next);
     m.triangle_material.assign(first, first + long(m.mesh.triangle_count()));
     next += m.mesh.triangle_count();
-    scene.meshes.push_back(std::move(m));
+    if (owner[d] < 0) {
+      scene.meshes.push_back(std::move(m));
+      continue;
+    }
+    const size_t b = static_cast<size_t>(owner[d]);
+    const Vec3 centre = boxes[b].bounds.center();
+    for (Vec3& p : m.mesh.positions) p -= centre;
+    scene.sub_scenes[static_cast<size_t>(sub_scene_of_box[b])].meshes.push_back(std::move(m));
   }
 
   // Default camera framing the drawn objects

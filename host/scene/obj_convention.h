@@ -1,7 +1,10 @@
 // The thesis's OBJ scene convention: in one OBJ file, objects whose names end in `OBJ3D`
 // are drawn; `…PointLight`, `…AreaLight`, `…SphereLight` and `…CircleLight` objects define
 // lights from their geometry and their material's colour; `…BBox` objects are the boxes of
-// sub-scenes (kept for moving content). The exact rules are in docs/scene-format.md.
+// sub-scenes: the OBJ3D objects wholly inside a box (innermost box wins) become a SubScene in
+// the box's space (centre at the origin) placed by an Instance at the box's centre; objects in
+// no box stay static. The exact rules are at the top of obj_convention.cpp and in
+// docs/scene-format.md.
 #pragma once
 
 #include <string>

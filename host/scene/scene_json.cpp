@@ -2,8 +2,9 @@
 //
 // A file is parsed by nlohmann-json, then walked once more as text (LineIndexer) to learn the
 // line of every element, so that a bad value can be reported as "file:line: key.path: what".
-// Includes are loaded depth first; materials form one namespace across all files and are read
-// before any object refers to them.
+// Includes are loaded depth first; materials and sub-scenes each form one namespace across all
+// files and are read before anything refers to them: all files' materials, then all files'
+// sub-scenes, then each file's lights and objects, then each file's instances and characters.
 #include "host/scene/scene_json.h"
 
 #include <algorithm>
@@ -50,19 +51,34 @@ bool is_similarity(const glm::mat4& m, float& scale) {
 
 // --- The loader ----------------------------------------------------------------------------
 
+// Where read_objects puts what it reads: the static scene or a sub-scene.
+struct Target {
+  std::vector<MeshObject>* meshes;
+  std::vector<Sphere>* spheres;
+};
+
 class SceneLoader {
  public:
-  Scene load(const std::string& path) {
+  SceneFile load(const std::string& path) {
     scene_.source = path;
     load_file(path, {});
     read_camera_and_settings();
     for (const auto& doc : docs_) read_materials(root(*doc));
+    for (const auto& doc : docs_) read_sub_scenes(root(*doc));
     for (const auto& doc : docs_) {
       const Node r = root(*doc);
       if (r.has("lights")) read_lights(r["lights"]);
-      if (r.has("objects")) read_objects(r["objects"], glm::mat4(1.0f), "");
+      if (r.has("objects")) read_objects(r["objects"], glm::mat4(1.0f), "", static_target());
     }
-    return std::move(scene_);
+    for (const auto& doc : docs_) {
+      const Node r = root(*doc);
+      if (r.has("instances")) read_instances(r["instances"]);
+      if (r.has("characters")) read_characters(r["characters"]);
+    }
+    SceneFile out;
+    out.scene = std::move(scene_);
+    out.characters = std::move(characters_);
+    return out;
   }
 
  private:
@@ -89,7 +105,8 @@ class SceneLoader {
     const std::string canonical = fs::weakly_canonical(path, ec).string();
     auto doc = parse_document(path);
     const Node r = root(*doc);
-    r.expect_object({"include", "camera", "settings", "lights", "materials", "objects"});
+    r.expect_object({"include", "camera", "settings", "lights", "materials", "objects", "sub_scenes",
+                     "instances", "characters"});
     chain.push_back(canonical);
     chain_names_.push_back(path);
     loaded_.insert(canonical);
@@ -376,7 +393,10 @@ class SceneLoader {
     return m;
   }
 
-  void read_objects(const Node& list, const glm::mat4& parent, const std::string& group) {
+  Target static_target() { return {&scene_.meshes, &scene_.spheres}; }
+
+  void read_objects(const Node& list, const glm::mat4& parent, const std::string& group,
+                    const Target& target) {
     list.expect_array();
     for (size_t i = 0; i < list.v->size(); ++i) {
       const Node o = list.item(i);
@@ -393,18 +413,19 @@ class SceneLoader {
       }
       if (o.has("objects")) {
         o.expect_object({"group", "objects", "transform", "matrix"});
-        read_objects(o["objects"], parent * local_transform(o), own_group);
+        read_objects(o["objects"], parent * local_transform(o), own_group, target);
       } else if (o.has("mesh")) {
         o.expect_object({"mesh", "name", "group", "transform", "matrix", "material"});
-        read_mesh(o, parent * local_transform(o), own_group);
+        read_mesh(o, parent * local_transform(o), own_group, target);
       } else {
         o.expect_object({"sphere", "name", "group", "transform", "matrix", "material"});
-        read_sphere(o, parent * local_transform(o), own_group);
+        read_sphere(o, parent * local_transform(o), own_group, target);
       }
     }
   }
 
-  void read_mesh(const Node& o, const glm::mat4& world_from_local, const std::string& group) {
+  void read_mesh(const Node& o, const glm::mat4& world_from_local, const std::string& group,
+                 const Target& target) {
     const Node file = o["mesh"];
     const std::string path = existing_file(file, "model file");
     const uint32_t override_material = o.has("material") ? material(o["material"]) : 0;
@@ -425,10 +446,11 @@ class SceneLoader {
     obj.group = group;
     obj.world_from_object = world_from_local * obj.world_from_object;
     if (o.has("material")) obj.triangle_material.assign(obj.mesh.triangle_count(), override_material);
-    scene_.meshes.push_back(std::move(obj));
+    target.meshes->push_back(std::move(obj));
   }
 
-  void read_sphere(const Node& o, const glm::mat4& world_from_local, const std::string& group) {
+  void read_sphere(const Node& o, const glm::mat4& world_from_local, const std::string& group,
+                   const Target& target) {
     const Node s = o["sphere"];
     s.expect_object({"center", "radius"});
     Sphere sphere;
@@ -444,7 +466,141 @@ class SceneLoader {
     if (o.has("name")) sphere.name = o["name"].string();
     sphere.group = group;
     if (o.has("material")) sphere.material = material(o["material"]);
-    scene_.spheres.push_back(sphere);
+    target.spheres->push_back(sphere);
+  }
+
+  // --- Moving content ---
+
+  static long line_of(const Node& n) {
+    const auto it = n.doc->lines.find(n.path);
+    return it == n.doc->lines.end() ? 0 : it->second;
+  }
+  static std::string where(const Node& n) {
+    const long line = line_of(n);
+    return n.doc->path + (line > 0 ? ":" + std::to_string(line) : "");
+  }
+
+  // An instance's or character's placement: `transform` or `matrix` as for objects, and
+  // usable for moving rays into its space: every element finite, invertible, the inverse finite.
+  glm::mat4 placement(const Node& o) const {
+    const glm::mat4 m = local_transform(o);
+    const Node& at = o.has("matrix") ? o["matrix"] : o.has("transform") ? o["transform"] : o;
+    bool finite = true;
+    for (int c = 0; c < 4; ++c) finite = finite && is_finite(Vec3(m[c])) && std::isfinite(m[c][3]);
+    if (!finite) at.fail("the transform is out of float range");
+    const double det = glm::determinant(glm::dmat3(glm::mat3(m)));
+    if (!(std::abs(det) > 0) || !std::isfinite(det)) at.fail("the transform is singular (it flattens space)");
+    const glm::mat4 inverse = glm::inverse(m);
+    for (int c = 0; c < 4; ++c)
+      if (!is_finite(Vec3(inverse[c])))
+        at.fail("the transform is too close to singular: its inverse is out of float range");
+    return m;
+  }
+
+  void read_sub_scenes(const Node& r) {
+    if (!r.has("sub_scenes")) return;
+    const Node list = r["sub_scenes"];
+    if (!list.v->is_object())
+      list.fail("expected an object of named sub-scenes { \"name\": { \"objects\": [ … ] } }, " + list.found());
+    // In the order they are written (nlohmann keeps keys sorted).
+    std::vector<std::string> names;
+    for (const auto& [name, value] : list.v->items()) names.push_back(name);
+    std::stable_sort(names.begin(), names.end(), [&](const std::string& x, const std::string& y) {
+      return line_of(list[x]) < line_of(list[y]);
+    });
+    for (const std::string& name : names) {
+      const Node s = list[name];
+      if (name.empty()) s.fail("a sub-scene name must not be empty");
+      const auto known = sub_scene_index_.find(name);
+      if (known != sub_scene_index_.end())
+        s.fail("sub-scene '" + name + "' is already defined at " + sub_scene_where_[known->second]);
+      s.expect_object({"objects"});
+      SubScene sub;
+      sub.name = name;
+      read_objects(s.require("objects"), glm::mat4(1.0f), "", {&sub.meshes, &sub.spheres});
+      if (sub.meshes.empty() && sub.spheres.empty())
+        s.fail("sub-scene '" + name + "' is empty: it needs at least one mesh or sphere");
+      sub_scene_index_[name] = static_cast<uint32_t>(scene_.sub_scenes.size());
+      sub_scene_where_.push_back(where(s));
+      scene_.sub_scenes.push_back(std::move(sub));
+    }
+  }
+
+  uint32_t sub_scene(const Node& n) const {
+    const std::string name = n.string();
+    const auto it = sub_scene_index_.find(name);
+    if (it != sub_scene_index_.end()) return it->second;
+    std::vector<std::string> known;
+    for (const auto& [k, index] : sub_scene_index_) known.push_back(k);
+    std::sort(known.begin(), known.end());
+    if (known.empty()) n.fail("unknown sub-scene '" + name + "': the scene defines no \"sub_scenes\"");
+    n.fail(unknown_name("sub-scene", name, known));
+  }
+
+  // A name unique among `taken` (name → where it was given).
+  static void claim_name(const Node& n, const std::string& name, const std::string& kind,
+                         std::unordered_map<std::string, std::string>& taken) {
+    const auto it = taken.find(name);
+    if (it != taken.end()) n.fail(kind + " name '" + name + "' is already used at " + it->second);
+    taken[name] = where(n);
+  }
+
+  void read_instances(const Node& list) {
+    list.expect_array();
+    for (size_t i = 0; i < list.v->size(); ++i) {
+      const Node o = list.item(i);
+      o.expect_object({"name", "sub_scene", "transform", "matrix", "material"});
+      Instance inst;
+      inst.sub_scene = sub_scene(o.require("sub_scene"));
+      inst.world_from_object = placement(o);
+      if (o.has("material")) inst.material = static_cast<int>(material(o["material"]));
+      const std::string& sub_name = scene_.sub_scenes[inst.sub_scene].name;
+      if (o.has("name")) {
+        inst.name = o["name"].string();
+        if (inst.name.empty()) o["name"].fail("an instance name must not be empty");
+      } else {
+        // "<sub-scene>#k", the first k not taken.
+        for (int k = 0;; ++k) {
+          inst.name = sub_name + "#" + std::to_string(k);
+          if (!instance_names_.count(inst.name)) break;
+        }
+      }
+      claim_name(o.has("name") ? o["name"] : o, inst.name, "instance", instance_names_);
+      scene_.instances.push_back(std::move(inst));
+    }
+  }
+
+  void read_characters(const Node& list) {
+    list.expect_array();
+    for (size_t i = 0; i < list.v->size(); ++i) {
+      const Node o = list.item(i);
+      o.expect_object({"name", "model", "transform", "matrix", "clip", "cycle"});
+      CharacterSpec c;
+      c.model = existing_file(o.require("model"), "character model file");
+      c.world_from_object = placement(o);
+      if (o.has("clip")) {
+        const Node clip = o["clip"];
+        if (clip.v->is_string()) {
+          c.clip = clip.string();
+          if (c.clip.empty()) clip.fail("a clip name must not be empty");
+        } else if (clip.v->is_number_integer()) {
+          c.clip_index = static_cast<int>(clip.integer(0, 1 << 30));
+        } else {
+          clip.fail("expected a clip name (string) or index (whole number >= 0), " + clip.found());
+        }
+      }
+      if (o.has("cycle")) {
+        const Node cycle = o["cycle"];
+        if (!cycle.v->is_boolean()) cycle.fail("expected true or false, " + cycle.found());
+        c.cycle = cycle.v->get<bool>();
+      }
+      c.name = o.has("name") ? o["name"].string() : fs::path(c.model).stem().string();
+      if (c.name.empty()) (o.has("name") ? o["name"] : o).fail("a character name must not be empty");
+      claim_name(o.has("name") ? o["name"] : o, c.name, "character", character_names_);
+      c.file = o.doc->path;
+      c.line = line_of(o);
+      characters_.push_back(std::move(c));
+    }
   }
 
   Scene scene_;
@@ -453,10 +609,16 @@ class SceneLoader {
   std::vector<std::string> chain_names_;
   std::unordered_map<std::string, uint32_t> material_index_{{"default", 0}};
   std::unordered_map<std::string, std::string> material_file_;
+  std::unordered_map<std::string, uint32_t> sub_scene_index_;
+  std::vector<std::string> sub_scene_where_;  // per sub-scene: "file:line"
+  std::unordered_map<std::string, std::string> instance_names_, character_names_;  // → "file:line"
+  std::vector<CharacterSpec> characters_;
 };
 
 }  // namespace
 
-Scene load_scene_json(const std::string& path) { return SceneLoader().load(path); }
+Scene load_scene_json(const std::string& path) { return SceneLoader().load(path).scene; }
+
+SceneFile load_scene_json_full(const std::string& path) { return SceneLoader().load(path); }
 
 }  // namespace zrak

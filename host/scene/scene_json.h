@@ -4,11 +4,39 @@
 #pragma once
 
 #include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
 
 #include "host/scene/scene.h"
 
 namespace zrak {
 
 Scene load_scene_json(const std::string& path);
+
+// One entry of a scene file's "characters" array, parsed and checked but not loaded: the
+// model file exists, the transform is affine, finite and invertible. Whoever animates the
+// scene loads `model` (host/anim/character_import.h) and plays the clip.
+struct CharacterSpec {
+  std::string name;                   // "name", default the model file's stem; unique
+  std::string model;                  // the model file, resolved against the scene file's folder
+  std::string clip;                   // "clip" given by name; "" when absent or given by index
+  int clip_index = -1;                // "clip" given by index (>= 0); -1 otherwise
+  bool cycle = true;                  // "cycle": the clip loops (default true)
+  glm::mat4 world_from_object{1.0f};  // "transform" or "matrix"
+  std::string file;                   // the scene file it is written in (as reached)
+  long line = 0;                      // its line there (0 when unknown), for later errors
+};
+
+// Everything a scene file says: the Scene (sub_scenes and instances included) and the
+// characters, in file order (includes first, as for objects).
+struct SceneFile {
+  Scene scene;
+  std::vector<CharacterSpec> characters;
+};
+
+// As load_scene_json, with the characters. load_scene_json(path) is
+// load_scene_json_full(path).scene: it checks the characters too.
+SceneFile load_scene_json_full(const std::string& path);
 
 }  // namespace zrak

@@ -96,10 +96,11 @@ std::string convention_obj() {
     if (k == 0) h = id;
   }
   o.f({h, h + 1, h + 2, h + 3, h + 4, h + 5});
-  // room: one triangle whose bounds are (-1,-1,-1)-(4,6,3).
+  // room: one triangle whose bounds are (7,-1,-1)-(12,6,3), holding no drawn object (the
+  // sub-scene rules have their own test).
   o.line("o roomBBox");
-  const int r = o.v(-1, -1, -1);
-  o.v(4, 6, 3), o.v(4, -1, 3);
+  const int r = o.v(7, -1, -1);
+  o.v(12, 6, 3), o.v(12, -1, 3);
   o.f({r, r + 1, r + 2});
   // helper: no suffix.
   o.line("o helper");
@@ -186,11 +187,13 @@ TEST_CASE("OBJ convention: each suffix gives its object, light or box", "[scene]
     CHECK(spot.radius == Approx(0.5));
     check_vec(spot.color, 5, 4, 3);
   }
-  SECTION("BBox: a sub-scene box with the object's bounds") {
+  SECTION("BBox: a sub-scene box with the object's bounds; holding nothing, no sub-scene") {
     REQUIRE(scene.sub_scene_boxes.size() == 1);
     CHECK(scene.sub_scene_boxes[0].name == "room");
-    check_vec(scene.sub_scene_boxes[0].bounds.min, -1, -1, -1);
-    check_vec(scene.sub_scene_boxes[0].bounds.max, 4, 6, 3);
+    check_vec(scene.sub_scene_boxes[0].bounds.min, 7, -1, -1);
+    check_vec(scene.sub_scene_boxes[0].bounds.max, 12, 6, 3);
+    CHECK(scene.sub_scenes.empty());
+    CHECK(scene.instances.empty());
   }
   SECTION("camera: frames the drawn objects' bounds (0,0,0)-(1,1,1) from +z") {
     const double d = (std::sqrt(3.0) / 2) / std::sin(22.5 * kPi / 180);
@@ -249,4 +252,99 @@ TEST_CASE("OBJ convention: node names and transforms of another format (glTF) ar
   for (const zrak::Vec3& n : scene.meshes[0].mesh.normals) check_vec(glm::normalize(n), 0, 0, 1);
   REQUIRE(scene.lights.size() == 1);
   check_vec(scene.lights[0].position, 0.5, 10.5, 0);
+}
+
+namespace {
+
+void triangle(ObjText& o, const std::string& name, zrak::Vec3 a, zrak::Vec3 b, zrak::Vec3 c) {
+  o.line("o " + name);
+  const int i = o.v(a.x, a.y, a.z);
+  o.v(b.x, b.y, b.z), o.v(c.x, c.y, c.z);
+  o.f({i, i + 1, i + 2});
+}
+
+const zrak::MeshObject* mesh_named(const std::vector<zrak::MeshObject>& meshes, const std::string& name) {
+  for (const zrak::MeshObject& m : meshes)
+    if (m.name == name) return &m;
+  return nullptr;
+}
+
+}  // namespace
+
+TEST_CASE("OBJ convention: BBox objects make sub-scenes of the OBJ3D objects inside them", "[scene]") {
+  using zrak::Vec3;
+  zrak::test::TempDir dir;
+  ObjText o;
+  // Boxes (each a triangle spanning its bounds): car (0,0,0)-(4,2,2), centre (2,1,1); wheel
+  // (0,0,0)-(1,1,1) inside car, centre (0.5,0.5,0.5); door (10,0,0)-(12,2,2), centre (11,1,1);
+  // spare (20,20,20)-(21,21,21), which holds nothing.
+  triangle(o, "carBBox", {0, 0, 0}, {4, 2, 2}, {4, 0, 2});
+  triangle(o, "bodyOBJ3D", {1, 0.5f, 0.5f}, {3, 0.5f, 0.5f}, {3, 1.5f, 1.5f});    // car only
+  triangle(o, "tyreOBJ3D", {0.2f, 0.2f, 0.2f}, {0.8f, 0.2f, 0.2f}, {0.8f, 0.8f, 0.8f});  // car and wheel
+  triangle(o, "lampPointLight", {1, 1, 1}, {1.2f, 1, 1}, {1, 1.2f, 1});          // a light inside car
+  triangle(o, "wheelBBox", {0, 0, 0}, {1, 1, 1}, {1, 0, 1});
+  // On door's faces, one coordinate 1e-4 past them: inside within the tolerance (1e-4 × √12).
+  triangle(o, "edgeOBJ3D", {10, 0, 0}, {12, 2, 2}, {12.0001f, 0, 2});
+  triangle(o, "doorBBox", {10, 0, 0}, {12, 2, 2}, {12, 0, 2});
+  triangle(o, "floorOBJ3D", {-5, 0, -5}, {5, 0, -5}, {5, 0, 5});             // overlaps car: static
+  triangle(o, "straddleOBJ3D", {11, 1, 1}, {13, 1, 1}, {11, 1.5f, 1});       // half in door: static
+  triangle(o, "spareBBox", {20, 20, 20}, {21, 21, 21}, {21, 20, 21});
+  write_text(dir.file("s.obj"), o.s.str());
+  const zrak::Scene scene = zrak::load_obj_convention(dir.file("s.obj"));
+
+  // Every box is kept, in file order.
+  REQUIRE(scene.sub_scene_boxes.size() == 4);
+  CHECK(scene.sub_scene_boxes[0].name == "car");
+  CHECK(scene.sub_scene_boxes[1].name == "wheel");
+  CHECK(scene.sub_scene_boxes[2].name == "door");
+  CHECK(scene.sub_scene_boxes[3].name == "spare");
+
+  // One sub-scene and one instance per box that holds something, in box order.
+  REQUIRE(scene.sub_scenes.size() == 3);
+  REQUIRE(scene.instances.size() == 3);
+  const char* names[] = {"car", "wheel", "door"};
+  const Vec3 centres[] = {{2, 1, 1}, {0.5f, 0.5f, 0.5f}, {11, 1, 1}};
+  for (size_t i = 0; i < 3; ++i) {
+    INFO("sub-scene " << names[i]);
+    CHECK(scene.sub_scenes[i].name == names[i]);
+    CHECK(scene.sub_scenes[i].spheres.empty());
+    REQUIRE(scene.sub_scenes[i].meshes.size() == 1);
+    CHECK(scene.instances[i].name == names[i]);
+    CHECK(scene.instances[i].sub_scene == i);
+    CHECK(scene.instances[i].material == -1);
+    const glm::mat4& m = scene.instances[i].world_from_object;
+    CHECK(glm::mat3(m) == glm::mat3(1.0f));  // a pure translation to the box's centre
+    check_vec(zrak::Vec3(m[3]), centres[i].x, centres[i].y, centres[i].z);
+    CHECK(m[3][3] == 1.0f);
+    CHECK(scene.sub_scenes[i].meshes[0].world_from_object == glm::mat4(1.0f));
+  }
+  // The innermost (smallest) box wins; vertices are in box space (minus the centre).
+  const zrak::MeshObject& body = scene.sub_scenes[0].meshes[0];
+  const zrak::MeshObject& tyre = scene.sub_scenes[1].meshes[0];
+  const zrak::MeshObject& edge = scene.sub_scenes[2].meshes[0];
+  CHECK(body.name == "body");
+  CHECK(tyre.name == "tyre");
+  CHECK(edge.name == "edge");
+  check_vec(body.mesh.bounds().min, -1, -0.5, -0.5);
+  check_vec(body.mesh.bounds().max, 1, 0.5, 0.5);
+  check_vec(tyre.mesh.bounds().min, -0.3, -0.3, -0.3);
+  check_vec(tyre.mesh.bounds().max, 0.3, 0.3, 0.3);
+  check_vec(edge.mesh.bounds().min, -1, -1, -1);
+  check_vec(edge.mesh.bounds().max, 1.0001, 1, 1);
+  // Instance × box-space vertex = the file's vertex.
+  check_vec(zrak::Vec3(scene.instances[0].world_from_object * zrak::Vec4(body.mesh.positions[0], 1)), 1, 0.5, 0.5);
+  for (const auto* m : {&body, &tyre, &edge}) CHECK(m->triangle_material.size() == m->mesh.triangle_count());
+
+  // Objects in no box stay static, in world space; lights are never in a sub-scene.
+  REQUIRE(scene.meshes.size() == 2);
+  const zrak::MeshObject* floor = mesh_named(scene.meshes, "floor");
+  const zrak::MeshObject* straddle = mesh_named(scene.meshes, "straddle");
+  REQUIRE(floor);
+  REQUIRE(straddle);
+  check_vec(floor->mesh.bounds().min, -5, 0, -5);
+  check_vec(straddle->mesh.bounds().max, 13, 1.5, 1);
+  REQUIRE(scene.lights.size() == 1);
+  check_vec(scene.lights[0].position, 1.1, 1.1, 1);
+  for (const zrak::SubScene& sub : scene.sub_scenes)
+    for (const zrak::MeshObject& m : sub.meshes) CHECK(m.name != "lampPointLight");
 }

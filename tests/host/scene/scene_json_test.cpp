@@ -537,3 +537,174 @@ TEST_CASE("scene json: the examples in docs/scene-format.md", "[scene]") {
   CHECK(s.camera.fov_y_degrees == Approx(40));
   CHECK(s.settings.width == 800);
 }
+
+// --- Moving content: sub_scenes, instances, characters ---
+
+TEST_CASE("scene json: sub-scenes hold objects in their own space; instances place them", "[scene]") {
+  TempDir dir;
+  write(dir, "models/tri.obj", kTriangleObj);
+  write(dir, "parts.json", R"({
+    "materials": {"chrome": {"kr": 0.9}},
+    "sub_scenes": {"wheel": {"objects": [{"sphere": {"radius": 0.5}, "name": "hub"}]}}})");
+  const Scene s = load_text(dir, R"({
+    "include": ["parts.json"],
+    "materials": {"red": {"color": [1, 0, 0]}},
+    "objects": [{"sphere": {"radius": 1}, "name": "static"}],
+    "sub_scenes": {
+      "panel": {"objects": [
+        {"mesh": "models/tri.obj", "name": "face", "transform": {"translate": [0, 0, 1]}},
+        {"group": "bolts", "transform": {"scale": 2}, "objects": [
+          {"sphere": {"center": [1, 0, 0], "radius": 0.1}, "material": "red"}]}]}
+    },
+    "instances": [
+      {"name": "left", "sub_scene": "panel", "transform": {"translate": [-3, 0, 0], "rotate": {"axis": [0, 1, 0], "angle": 90}}},
+      {"sub_scene": "panel", "material": "chrome", "matrix": [[2, 0, 0, 1], [0, 2, 0, 2], [0, 0, 2, 3], [0, 0, 0, 1]]},
+      {"sub_scene": "wheel"},
+      {"sub_scene": "panel", "transform": {"scale": [1, 2, 3]}}
+    ]})");
+  // Static geometry is untouched by sub-scenes.
+  REQUIRE(s.spheres.size() == 1);
+  CHECK(s.spheres[0].name == "static");
+  CHECK(s.meshes.empty());
+  // Sub-scenes in file order, includes first.
+  REQUIRE(s.sub_scenes.size() == 2);
+  const zrak::SubScene& wheel = s.sub_scenes[0];
+  const zrak::SubScene& panel = s.sub_scenes[1];
+  CHECK(wheel.name == "wheel");
+  REQUIRE(wheel.spheres.size() == 1);
+  CHECK(wheel.spheres[0].name == "hub");
+  CHECK(panel.name == "panel");
+  REQUIRE(panel.meshes.size() == 1);
+  CHECK(panel.meshes[0].name == "face");
+  check_vec(Vec3(panel.meshes[0].world_from_object * zrak::Vec4(0, 0, 0, 1)), {0, 0, 1});
+  REQUIRE(panel.spheres.size() == 1);
+  CHECK(panel.spheres[0].group == "bolts");
+  check_vec(panel.spheres[0].center, {2, 0, 0});  // in the sub-scene's space
+  CHECK(panel.spheres[0].radius == Approx(0.2));
+  CHECK(s.materials[panel.spheres[0].material].name == "red");
+
+  REQUIRE(s.instances.size() == 4);
+  const auto& left = s.instances[0];
+  CHECK(left.name == "left");
+  CHECK(left.sub_scene == 1);
+  CHECK(left.material == -1);
+  // +90° about y takes +x to −z, then −3 along x.
+  check_vec(Vec3(left.world_from_object * zrak::Vec4(1, 0, 0, 1)), {-3, 0, -1});
+  const auto& scaled = s.instances[1];
+  CHECK(scaled.name == "panel#0");  // default: "<sub-scene>#k", the first k free
+  REQUIRE(scaled.material >= 0);
+  CHECK(s.materials[static_cast<size_t>(scaled.material)].name == "chrome");
+  check_vec(Vec3(scaled.world_from_object * zrak::Vec4(1, 1, 1, 1)), {3, 4, 5});
+  CHECK(s.instances[2].name == "wheel#0");
+  CHECK(s.instances[2].sub_scene == 0);
+  CHECK(s.instances[2].world_from_object == glm::mat4(1.0f));
+  CHECK(s.instances[3].name == "panel#1");
+  check_vec(Vec3(s.instances[3].world_from_object * zrak::Vec4(1, 1, 1, 1)), {1, 2, 3});  // non-uniform is fine
+}
+
+TEST_CASE("scene json: bad sub-scenes and instances name the file, line and element", "[scene]") {
+  const std::string subs = R"("sub_scenes": {"teapot": {"objects": [{"sphere": {"radius": 1}}]}},)";
+  CHECK_THAT(scene_error("{" + subs + "\n\"instances\": [\n  {\"sub_scene\": \"tepot\"}]}"),
+             Contains("scene.json:3: instances[0].sub_scene: unknown sub-scene 'tepot'; did you mean 'teapot'?"));
+  CHECK_THAT(scene_error(R"({"instances": [{"sub_scene": "teapot"}]})"),
+             Contains("instances[0].sub_scene: unknown sub-scene 'teapot': the scene defines no \"sub_scenes\""));
+  CHECK_THAT(scene_error("{" + subs + R"("instances": [{"sub_secne": "teapot"}]})"),
+             Contains("instances[0].sub_secne: unknown key 'sub_secne'; did you mean 'sub_scene'?"));
+  CHECK_THAT(scene_error("{" + subs + R"("instances": [{"name": "a"}]})"),
+             Contains("instances[0]: missing key 'sub_scene'"));
+  CHECK_THAT(scene_error("{" + subs + R"("instances": [{"sub_scene": "teapot", "material": "gold"}]})"),
+             Contains("instances[0].material: unknown material 'gold'"));
+  CHECK_THAT(scene_error("{" + subs + R"("instances": [{"sub_scene": "teapot", "name": "a"}, {"sub_scene": "teapot",
+      "name": "a"}]})"),
+             Contains("scene.json:2: instances[1].name: instance name 'a' is already used at "));
+  // Empty sub-scenes, directly or through empty groups.
+  CHECK_THAT(scene_error("{\"sub_scenes\": {\n  \"car\": {\"objects\": []}}}"),
+             Contains("scene.json:2: sub_scenes.car: sub-scene 'car' is empty"));
+  CHECK_THAT(scene_error(R"({"sub_scenes": {"car": {"objects": [{"group": "g", "objects": []}]}}})"),
+             Contains("sub-scene 'car' is empty"));
+  CHECK_THAT(scene_error(R"({"sub_scenes": {"car": {}}})"), Contains("sub_scenes.car: missing key 'objects'"));
+  CHECK_THAT(scene_error(R"({"sub_scenes": {"car": {"objets": []}}})"), Contains("did you mean 'objects'?"));
+  CHECK_THAT(scene_error(R"({"sub_scenes": []})"), Contains("sub_scenes: expected an object of named sub-scenes"));
+  CHECK_THAT(scene_error(R"({"sub_scenes": {"car": {"objects": [{"sphere": {"radius": -1}}]}}})"),
+             Contains("sub_scenes.car.objects[0].sphere.radius: must be > 0"));
+  // Singular and near-singular transforms.
+  CHECK_THAT(scene_error("{" + subs + "\n\"instances\": [{\"sub_scene\": \"teapot\",\n \"matrix\": "
+                         "[[1, 0, 0, 0], [0, 0, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]}]}"),
+             Contains("scene.json:3: instances[0].matrix: the matrix is singular"));
+  CHECK_THAT(scene_error("{" + subs + R"("instances": [{"sub_scene": "teapot", "transform": {"scale": 0}}]})"),
+             Contains("instances[0].transform.scale: a scale must not be 0"));
+  CHECK_THAT(scene_error("{" + subs + R"("instances": [{"sub_scene": "teapot", "transform": {"scale": 1e-30}}]})"),
+             Contains("instances[0].transform: the transform is too close to singular"));
+  CHECK_THAT(scene_error("{" + subs + R"("instances": [{"sub_scene": "teapot", "transform": {"translate": [1e999, 0, 0]}}]})"),
+             Contains("instances[0].transform.translate[0]: the number 1e999 is out of range"));
+  // One namespace across includes.
+  TempDir dir;
+  write(dir, "a.json", R"({"sub_scenes": {"car": {"objects": [{"sphere": {"radius": 1}}]}}})");
+  CHECK_THAT(input_error([&] {
+               load_text(dir, R"({"include": ["a.json"],
+                 "sub_scenes": {"car": {"objects": [{"sphere": {"radius": 1}}]}}})");
+             }),
+             Contains("scene.json:2: sub_scenes.car: sub-scene 'car' is already defined at " + dir.file("a.json") + ":1"));
+}
+
+TEST_CASE("scene json: characters are parsed and checked for the animator", "[scene]") {
+  TempDir dir;
+  const std::string fox = std::string(ZRAK_TEST_DATA_DIR) + "/gltf-Fox/Fox.glb";
+  const std::string text = R"({
+    "characters": [
+      {"name": "runner", "model": ")" + fox + R"(", "clip": "Run", "cycle": false,
+       "transform": {"translate": [1, 0, 0], "scale": 0.01}},
+      {"model": ")" + fox + R"(", "clip": 2},
+      {"name": "idle", "model": ")" + fox + R"("}
+    ]})";
+  const zrak::SceneFile f = zrak::load_scene_json_full(write(dir, "scene.json", text));
+  REQUIRE(f.characters.size() == 3);
+  const zrak::CharacterSpec& a = f.characters[0];
+  CHECK(a.name == "runner");
+  CHECK(a.model == fox);
+  CHECK(a.clip == "Run");
+  CHECK(a.clip_index == -1);
+  CHECK_FALSE(a.cycle);
+  check_vec(Vec3(a.world_from_object * zrak::Vec4(100, 0, 0, 1)), {2, 0, 0});
+  CHECK(a.file == dir.file("scene.json"));
+  CHECK(a.line == 3);
+  const zrak::CharacterSpec& b = f.characters[1];
+  CHECK(b.name == "Fox");  // the model's stem
+  CHECK(b.clip.empty());
+  CHECK(b.clip_index == 2);
+  CHECK(b.cycle);  // loops by default
+  CHECK(f.characters[2].clip_index == -1);
+  CHECK(f.characters[2].clip.empty());
+  CHECK(f.characters[2].world_from_object == glm::mat4(1.0f));
+  // load_scene_json reads (and checks) the same file.
+  CHECK(zrak::load_scene_json(dir.file("scene.json")).instances.empty());
+
+  CHECK_THAT(scene_error(R"({"characters": [{"model": "robot.glb"}]})"),
+             Contains("characters[0].model: character model file 'robot.glb' not found"));
+  CHECK_THAT(scene_error(R"({"characters": [{"name": "x"}]})"), Contains("characters[0]: missing key 'model'"));
+  const std::string with = R"({"characters": [{"model": ")" + fox + R"(", )";
+  CHECK_THAT(scene_error(with + R"("clip": -1}]})"), Contains("characters[0].clip: must be between 0 and"));
+  CHECK_THAT(scene_error(with + R"("clip": 1.5}]})"), Contains("characters[0].clip: expected a clip name (string) or index"));
+  CHECK_THAT(scene_error(with + R"("cycle": 1}]})"), Contains("characters[0].cycle: expected true or false"));
+  CHECK_THAT(scene_error(with + R"("cycel": true}]})"), Contains("did you mean 'cycle'?"));
+  CHECK_THAT(scene_error(with + R"("matrix": [[0,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}]})"),
+             Contains("characters[0].matrix: the matrix is singular"));
+  CHECK_THAT(scene_error(R"({"characters": [{"model": ")" + fox + R"("}, {"model": ")" + fox + R"("}]})"),
+             Contains("characters[1]: character name 'Fox' is already used at "));
+}
+
+TEST_CASE("scene json: scenes/instances/instances.json loads", "[scene]") {
+  const Scene s = zrak::load_scene_json(std::string(ZRAK_SOURCE_DIR) + "/scenes/instances/instances.json");
+  REQUIRE(s.sub_scenes.size() == 2);
+  CHECK(s.sub_scenes[0].name == "teapot");
+  CHECK(s.sub_scenes[0].meshes.size() == 1);
+  CHECK(s.sub_scenes[1].name == "bunny");
+  CHECK(s.sub_scenes[1].meshes.size() == 1);
+  CHECK(s.instances.size() == 7);
+  CHECK(std::count_if(s.instances.begin(), s.instances.end(), [](const zrak::Instance& i) { return i.sub_scene == 0; }) == 3);
+  CHECK(std::count_if(s.instances.begin(), s.instances.end(), [](const zrak::Instance& i) { return i.material >= 0; }) >= 2);
+  CHECK(s.meshes.size() == 1);  // the floor
+  CHECK(s.spheres.empty());
+  REQUIRE(s.lights.size() == 1);
+  CHECK(s.lights[0].type == zrak::LightType::kRectangle);
+}
