@@ -114,7 +114,6 @@ std::vector<DevInstance> flatten_instances(const DevSubScenes& subs, const std::
     d.tri_count = s.triangle_count;
     d.sphere_base = s.sphere_base;
     d.material = p.material;
-    d.flags = glm::determinant(glm::mat3(p.world_from_object)) < 0.0f ? ZK_INSTANCE_MIRRORED : 0u;
     out.push_back(d);
     id += s.primitive_count;
     if (id >= ZK_MISS) throw Error("the instances hold more primitives than 32-bit hit ids number");

@@ -168,6 +168,7 @@ void Renderer::trace_depth(FrameWork& work, zk_u32 depth, zk_u32 count) {
                     spheres_, prim_material_, tracer_.instance_buffer(), materials_, textures_, texels_, lights_, shadow_rays_, shadow_info_,
                     sums_, next.rays, next.paths, counters_);
     shade_.run(cl_, end - first, 64, work.timed(Stage::kShadeSurface));
+    ++work.stats.shade_chunks;
     zk_u32 counts[2] = {0, 0};
     ZK_CL_CHECK(
         clEnqueueReadBuffer(cl_.queue(), counters_.mem(), CL_TRUE, 0, sizeof counts, counts, 0, nullptr, nullptr));

@@ -39,6 +39,7 @@ struct RenderStats {
   size_t camera_rays = 0, secondary_rays = 0, shadow_rays = 0;
   int max_depth_reached = 0;
   int batches = 0;
+  int shade_chunks = 0;                        // shade_surface launches (queue chunks)
   size_t queue_bytes = 0;                      // device memory of this frame's ray queues and sums
   size_t queue_capacity = 0;                   // rays per path queue (and camera rays per batch)
   double total_ms = 0.0;                       // wall time of render()

@@ -184,7 +184,6 @@ typedef struct DevKdInfo {
  * ------------------------------------------------------------------------------------- */
 #define ZK_TLAS_MAX_DEPTH 64
 #define ZK_NO_MATERIAL 0xFFFFFFFFu
-#define ZK_INSTANCE_MIRRORED 1u
 
 typedef struct DevInstance {
   zk_f4 object_from_world[3]; /* offset   0: rows of the affine map world → object: x_i = row_i.xyz · p + row_i.w */
@@ -198,10 +197,10 @@ typedef struct DevInstance {
   zk_u32 tri_count;           /* offset 100: local ids below this are triangles, the rest spheres */
   zk_u32 sphere_base;         /* offset 104: its first sphere in the sphere array */
   zk_u32 material;            /* offset 108: material for all its primitives, or ZK_NO_MATERIAL */
-  zk_u32 flags;               /* offset 112: ZK_INSTANCE_MIRRORED when the transform mirrors */
-  zk_u32 pad0;                /* offset 116 */
-  zk_u32 pad1;                /* offset 120 */
-  zk_u32 pad2;                /* offset 124 */
+  zk_u32 pad0;                /* offset 112 */
+  zk_u32 pad1;                /* offset 116 */
+  zk_u32 pad2;                /* offset 120 */
+  zk_u32 pad3;                /* offset 124 */
 } DevInstance;                /* total: 128 bytes */
 
 /* Top-level BVH node. Interior nodes have count 0 and their first child next to them; a
@@ -335,10 +334,10 @@ typedef struct DevShadowInfo {
   F(DevInstance, tri_count, 100)    \
   F(DevInstance, sphere_base, 104)  \
   F(DevInstance, material, 108)     \
-  F(DevInstance, flags, 112)        \
-  F(DevInstance, pad0, 116)         \
-  F(DevInstance, pad1, 120)         \
-  F(DevInstance, pad2, 124)         \
+  F(DevInstance, pad0, 112)         \
+  F(DevInstance, pad1, 116)         \
+  F(DevInstance, pad2, 120)         \
+  F(DevInstance, pad3, 124)         \
   S(DevTlasNode, 32, 16)            \
   F(DevTlasNode, bounds_min, 0)     \
   F(DevTlasNode, bounds_max, 16)    \

@@ -64,7 +64,8 @@ __kernel void shade_surface(uint first, uint end, __global const DevRay* rays, _
     const uint4 tri = triangles[inst->tri_base + prim];
     const float3 p0 = positions[tri.x].xyz, p1 = positions[tri.y].xyz, p2 = positions[tri.z].xyz;
     ng = zk_normal_to_world(inst, cross(p1 - p0, p2 - p0));
-    if (inst->flags & ZK_INSTANCE_MIRRORED) ng = -ng; /* a mirror turns the winding over */
+    /* The inverse transpose keeps it outward under a mirroring transform too (baking swaps
+     * two vertices to the same end). */
     const float w0 = 1.0f - hit.u - hit.v;
     ns = w0 * zk_world_vertex_normal(inst, normals[tri.x].xyz) + hit.u * zk_world_vertex_normal(inst, normals[tri.y].xyz) +
          hit.v * zk_world_vertex_normal(inst, normals[tri.z].xyz);

@@ -104,3 +104,33 @@ add_test(NAME "cli: render --depth 0" COMMAND ${ZRAK_BIN} render ${PROJECT_SOURC
 set_tests_properties("cli: render --depth 0" PROPERTIES
   ENVIRONMENT "ZRAK_CACHE_DIR=${CMAKE_BINARY_DIR}/test-kernel-cache"
   PASS_REGULAR_EXPRESSION "rays: 1024 camera, 0 reflected/refracted \\(to depth 0\\)")
+
+# Animated scenes: BART's two scenes frame by frame, a character's frames, one frame at a time.
+function(zrak_cli_run name regex)
+  add_test(NAME "cli: ${name}" COMMAND ${ARGN})
+  set_tests_properties("cli: ${name}" PROPERTIES
+    ENVIRONMENT "ZRAK_CACHE_DIR=${CMAKE_BINARY_DIR}/test-kernel-cache" PASS_REGULAR_EXPRESSION "${regex}")
+endfunction()
+zrak_cli_run("bart: Robots, two frames" "160 instances.*2 frames in .*update: animation"
+  ${ZRAK_BIN} bart ${PROJECT_SOURCE_DIR}/scenes/bart/robots/aff/Robot.aff --frames 10:11 --size 24x24
+  --csv ${CMAKE_CURRENT_BINARY_DIR}/robots.csv)
+zrak_cli_run("bart: Kitchen, a frame and a flat rebuild" "1 frames in .*one flat kd-tree rebuilt instead"
+  ${ZRAK_BIN} bart ${PROJECT_SOURCE_DIR}/scenes/bart/kitchen/aff/kitchen.aff --frames 400 --size 24x24 --rebuild
+  --out ${CMAKE_CURRENT_BINARY_DIR}/kitchen-frames)
+zrak_cli_run("render --frames: a glTF character" "frames 0:2 of [0-9]+.*3 frames in"
+  ${ZRAK_BIN} render ${PROJECT_SOURCE_DIR}/scenes/characters/robot-expressive/RobotExpressive.glb
+  --frames 0:2 -o ${CMAKE_CURRENT_BINARY_DIR}/robot-frames/f_%02d.png --size 24x24)
+zrak_cli_run("render --time: the MilkShape dwarf" "at 0\\.500 s .*update [0-9.]+ ms, render"
+  ${ZRAK_BIN} render ${PROJECT_SOURCE_DIR}/scenes/characters/dwarf/dwarf1.ms3d --time 0.5
+  -o ${CMAKE_CURRENT_BINARY_DIR}/dwarf.png --size 24x24)
+zrak_cli_failure("render --frames: no %d in the output" "a sequence needs a file name with one %d"
+  ${ZRAK_BIN} render ${PROJECT_SOURCE_DIR}/scenes/characters/dwarf/dwarf1.ms3d --frames 0:1 -o ${BAD}/x.png --size 8)
+zrak_cli_failure("render --frames: past the last frame" "--frames '0:99999': .* has frames 0:[0-9]+"
+  ${ZRAK_BIN} render ${PROJECT_SOURCE_DIR}/scenes/characters/dwarf/dwarf1.ms3d --frames 0:99999 -o ${BAD}/f%d.png --size 8)
+zrak_cli_failure("render --frames: a static scene" "nothing in it moves"
+  ${ZRAK_BIN} render ${BAD}/one_triangle.obj --frames 0:1 -o ${BAD}/f%d.png --size 8)
+zrak_cli_failure("bart: not an AFF file" "zrak bart reads BART's AFF scenes"
+  ${ZRAK_BIN} bart ${BAD}/one_triangle.obj --frames 0 --size 8)
+file(WRITE ${BAD}/truncated.aff "v\nfrom 0 0 5\nat 0 0 0\nup 0 1 ")
+zrak_cli_failure("bart: a truncated AFF file" "truncated\\.aff:[0-9]+: "
+  ${ZRAK_BIN} bart ${BAD}/truncated.aff --size 8)

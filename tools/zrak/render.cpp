@@ -67,8 +67,9 @@ int run_render(const RenderOptions& o) {
   const size_t rays = stats.camera_rays + stats.secondary_rays + stats.shadow_rays;
   std::printf("zrak render: %s → %s, %dx%d, %d spp, on %s\n", o.input.c_str(), o.out.c_str(), settings.width,
               settings.height, settings.samples_per_pixel, cl.device().name.c_str());
-  std::printf("  load %.1f ms, setup (kd-tree, upload) %.1f ms, frame %.1f ms in %d batch%s\n", ms_between(t0, t1),
-              ms_between(t1, t2), stats.total_ms, stats.batches, stats.batches == 1 ? "" : "es");
+  std::printf("  load %.1f ms, setup (kd-trees, upload) %.1f ms, frame %.1f ms in %d batch%s, %d shading chunk%s\n",
+              ms_between(t0, t1), ms_between(t1, t2), stats.total_ms, stats.batches, stats.batches == 1 ? "" : "es",
+              stats.shade_chunks, stats.shade_chunks == 1 ? "" : "s");
   std::printf("  rays: %zu camera, %zu reflected/refracted (to depth %d), %zu shadow; %.2f Mrays/s over the frame's "
               "device time (%.1f ms)\n",
               stats.camera_rays, stats.secondary_rays, stats.max_depth_reached, stats.shadow_rays,
