@@ -1,4 +1,5 @@
-add_executable(zrak main.cpp trace.cpp render.cpp bench.cpp bench_scene.cpp animate.cpp)
+add_executable(zrak main.cpp trace.cpp render.cpp bench.cpp bench_scene.cpp bench_demos.cpp animate.cpp)
+target_link_libraries(zrak PRIVATE zrak_demos)
 target_link_libraries(zrak PRIVATE zrak_cl CLI11::CLI11)
 if(TARGET zrak_embree)
   target_link_libraries(zrak PRIVATE zrak_embree)

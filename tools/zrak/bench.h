@@ -36,6 +36,18 @@ struct SceneBenchOptions {
 // The renderer's per-stage table for the thesis's three configurations (bench_scene.cpp).
 int run_bench_scene(const SceneBenchOptions& options);
 
+struct DemoBenchOptions {
+  std::vector<std::string> demos;  // empty: all three
+  std::vector<int> sizes{128, 256, 512, 1024};
+  int frames = 3;                  // frames per timed run
+  int runs = 3;
+  std::string out_dir = "out/bench";
+  std::string device;
+};
+
+// The thesis's FPS tables on the demo scenes (bench_demos.cpp).
+int run_bench_demos(const DemoBenchOptions& options);
+
 // Prints the bench table to stdout and returns the exit status (0). Errors (unreadable
 // mesh, no device, bad options) are thrown as zrak::Error for the caller to print.
 int run_bench(const BenchOptions& options);

@@ -86,6 +86,14 @@ int main(int argc, char** argv) {
   CLI::Option* bench_scene = bench_cmd->add_option("--scene", scene_bench.scene,
       "Scene file: the renderer's stages (point light, area light ×16, 4× AA)");
   bench_mesh->excludes(bench_scene);
+  zrak::DemoBenchOptions demo_bench;
+  bool bench_demos = false;
+  CLI::Option* demos_flag = bench_cmd->add_flag("--demos", bench_demos,
+      "The thesis's FPS tables on the demo scenes: sizes × tile sizes, point light; 512² area light and 4× AA");
+  demos_flag->excludes(bench_mesh)->excludes(bench_scene);
+  bench_cmd->add_option("--demo", demo_bench.demos, "With --demos: only these demos (terrain, driving, robot)");
+  bench_cmd->add_option("--frames", demo_bench.frames, "With --demos: frames per timed run")->check(CLI::Range(1, 1000));
+  bench_cmd->add_option("--out", demo_bench.out_dir, "With --demos: where demos_fps.csv and demos_fps.png go");
   bench_cmd->add_option("--sizes", scene_bench.sizes, "With --scene: image sides to measure")->delimiter(',');
   bench_cmd->add_option("--depth", scene_bench.depth, "With --scene: maximum depth")->check(CLI::Range(0, 32));
   bench_cmd->add_option("--size", bench.size, "Image side in pixels (primary rays = size²)");
@@ -115,6 +123,12 @@ int main(int argc, char** argv) {
     }
     if (trace_cmd->parsed()) return zrak::cli::run_trace(trace);
     if (bench_cmd->parsed()) {
+      if (bench_demos) {
+        if (bench_cmd->count("--runs") > 0) demo_bench.runs = bench.runs;
+        demo_bench.device = bench.device;
+        if (bench_cmd->count("--sizes") > 0) demo_bench.sizes = scene_bench.sizes;
+        return zrak::run_bench_demos(demo_bench);
+      }
       if (!scene_bench.scene.empty()) {
         scene_bench.runs = bench.runs;
         scene_bench.device = bench.device;

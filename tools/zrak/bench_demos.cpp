@@ -1,0 +1,271 @@
+// `zrak bench --demos`: the 2010 thesis's measurements (its §8.4) on zrak's three demo
+// scenes: frames per second at 128², 256², 512², 1024² for tile sizes 8 … 1024 with one
+// point light, and at 512² with an area light and with anti-aliasing. A frame is what the
+// interactive demo does each frame: the demo's update, the top level rebuilt and uploaded,
+// the frame rendered. Printed like the thesis, written as CSV, drawn as a PNG chart.
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <OpenImageIO/imagebufalgo.h>
+
+#include "demos/common/demo.h"
+#include "host/cl/context.h"
+#include "host/core/check.h"
+#include "host/core/file_io.h"
+#include "host/core/image_io.h"
+#include "host/render/renderer.h"
+#include "tools/zrak/bench.h"
+#include "tools/zrak/bench_stats.h"
+#include "tools/zrak/progress.h"
+
+namespace zrak {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+constexpr std::array<int, 4> kSizes = {128, 256, 512, 1024};
+constexpr std::array<int, 8> kTiles = {8, 16, 32, 64, 128, 256, 512, 1024};
+
+enum class Mode { kPoint, kArea, kAntiAliased };
+const char* mode_label(Mode m) {
+  switch (m) {
+    case Mode::kPoint: return "point light";
+    case Mode::kArea: return "area light";
+    case Mode::kAntiAliased: return "point light + 4x AA";
+  }
+  return "";
+}
+
+struct Measurement {
+  std::string demo;
+  Mode mode = Mode::kPoint;
+  int size = 0, tile = 0;
+  Summary fps;
+};
+
+// The scene's lights as point lights, or as area lights (a point light becomes a rectangle
+// light at its place, with its own edges and samples when it has them, else 1/20 of the
+// scene's size and 16 samples).
+std::vector<Light> lights_for(const std::vector<Light>& lights, Mode mode, float scene_size) {
+  std::vector<Light> out = lights;
+  for (Light& l : out) {
+    if (mode != Mode::kArea) {
+      l.type = LightType::kPoint;
+      l.samples = 1;
+      continue;
+    }
+    if (l.type != LightType::kPoint) continue;
+    l.type = LightType::kRectangle;
+    if (glm::length(glm::cross(l.edge_u, l.edge_v)) == 0.0f) {
+      l.edge_u = {scene_size / 20.0f, 0.0f, 0.0f};
+      l.edge_v = {0.0f, 0.0f, -scene_size / 20.0f};  // edge_u × edge_v = -y: lights downwards
+    }
+    if (l.samples <= 1) l.samples = 16;
+  }
+  return out;
+}
+
+// Frames per second over `frames` frames after one warm-up frame, `runs` times.
+Summary measure_fps(demo::Demo& d, AnimatedScene& a, Renderer& renderer, const RenderSettings& s,
+                    const std::vector<Light>& lights, int frames, int runs, double* t) {
+  renderer.set_lights(lights);
+  auto frame = [&] {
+    *t += 1.0 / 30.0;
+    demo::DemoInput input;
+    input.dt = 1.0 / 30.0;
+    d.update(*t, input, a);
+    renderer.set_instances(a.scene.instances);
+    renderer.set_camera(a.scene.camera);
+    renderer.render(s);
+  };
+  return measure(runs, [&] {
+    const auto t0 = Clock::now();
+    for (int f = 0; f < frames; ++f) frame();
+    return frames / std::chrono::duration<double>(Clock::now() - t0).count();
+  });
+}
+
+void bench_demo(ClContext& cl, const std::string& name, const DemoBenchOptions& o, std::vector<Measurement>* out) {
+  std::unique_ptr<demo::Demo> d = demo::make_demo(name);
+  AnimatedScene a = d->build();
+  Renderer renderer(cl, a.scene);
+  size_t primitives = 0;
+  for (const KdBuildStats& st : renderer.tree_stats()) primitives += st.primitives;
+  std::printf("\n%s: %s — %zu primitives in %zu sub-scenes, %zu instances, depth %d\n", name.c_str(),
+              d->description().c_str(), primitives, a.scene.sub_scenes.size() + 1, a.scene.instances.size(),
+              a.scene.settings.max_depth);
+  Bounds3 bounds;
+  for (const MeshObject& m : a.scene.meshes) bounds.extend(m.mesh.bounds());
+  const float scene_size = bounds.empty() ? 10.0f : glm::length(bounds.extent());
+  const std::vector<Light> base_lights = a.scene.lights;
+  double t = 0.0;
+  struct Case {
+    Mode mode;
+    int size;
+  };
+  std::vector<Case> cases;
+  for (const int size : o.sizes) cases.push_back({Mode::kPoint, size});
+  cases.push_back({Mode::kArea, 512});
+  cases.push_back({Mode::kAntiAliased, 512});
+  size_t done = 0;
+  const size_t total = cases.size() * kTiles.size();
+  for (const Case& c : cases) {
+    RenderSettings s = a.scene.settings;
+    s.width = s.height = c.size;
+    s.samples_per_pixel = c.mode == Mode::kAntiAliased ? 4 : 1;
+    const std::vector<Light> lights = lights_for(base_lights, c.mode, scene_size);
+    for (const int tile : kTiles) {
+      cli::show_progress(static_cast<double>(++done) / total, name);
+      if (tile > c.size) continue;  // one tile covers the image already
+      s.tile_size = tile;
+      out->push_back({name, c.mode, c.size, tile, measure_fps(*d, a, renderer, s, lights, o.frames, o.runs, &t)});
+    }
+  }
+}
+
+// The thesis's table: rows are tile sizes, columns the cases.
+void print_tables(const std::vector<Measurement>& m, const std::vector<std::string>& demos, const DemoBenchOptions& o) {
+  for (const std::string& demo : demos) {
+    std::printf("\n%s — FPS (median of %d runs of %d frames; ±: every run within that of the median)\n",
+                demo.c_str(), o.runs, o.frames);
+    std::printf("  %-6s", "tile");
+    for (const int size : o.sizes) std::printf(" %14s", (std::to_string(size) + "² point").c_str());
+    std::printf(" %14s %14s\n", "512² area", "512² AA 4×");
+    for (const int tile : kTiles) {
+      std::printf("  %-6d", tile);
+      auto cell = [&](Mode mode, int size) {
+        for (const Measurement& x : m)
+          if (x.demo == demo && x.mode == mode && x.size == size && x.tile == tile) {
+            std::printf(" %14s", format_summary(x.fps).c_str());
+            return;
+          }
+        std::printf(" %14s", "-");
+      };
+      for (const int size : o.sizes) cell(Mode::kPoint, size);
+      cell(Mode::kArea, 512);
+      cell(Mode::kAntiAliased, 512);
+      std::printf("\n");
+    }
+  }
+}
+
+void write_csv(const std::string& path, const std::vector<Measurement>& m) {
+  std::string text = "demo,mode,size,tile,fps_median,fps_min,fps_max\n";
+  for (const Measurement& x : m)
+    text += format("%s,%s,%d,%d,%.3f,%.3f,%.3f\n", x.demo.c_str(), mode_label(x.mode), x.size, x.tile, x.fps.median,
+                   x.fps.min, x.fps.max);
+  write_file_atomic(path, text.data(), text.size());
+}
+
+// FPS against tile size (log₂ axis), one line per resolution (point light), one chart per
+// demo side by side. Labels need a font (fonts-dejavu-core); without one the chart has none.
+void write_chart(const std::string& path, const std::vector<Measurement>& m, const std::vector<std::string>& demos,
+                 const DemoBenchOptions& o) {
+  const int panel_w = 420, panel_h = 320, margin = 50;
+  const int width = panel_w * static_cast<int>(demos.size()), height = panel_h;
+  std::vector<float> rgb(static_cast<size_t>(width) * height * 3, 1.0f);
+  auto plot = [&](int x, int y, const Vec3& c) {
+    if (x < 0 || y < 0 || x >= width || y >= height) return;
+    float* p = &rgb[3 * (static_cast<size_t>(y) * width + x)];
+    p[0] = c.x, p[1] = c.y, p[2] = c.z;
+  };
+  auto line = [&](float x0, float y0, float x1, float y1, const Vec3& c, int thick) {
+    const int n = static_cast<int>(std::max(std::fabs(x1 - x0), std::fabs(y1 - y0))) + 1;
+    for (int i = 0; i <= n; ++i) {
+      const float f = static_cast<float>(i) / n;
+      for (int dx = -thick / 2; dx <= thick / 2; ++dx)
+        for (int dy = -thick / 2; dy <= thick / 2; ++dy)
+          plot(static_cast<int>(x0 + f * (x1 - x0)) + dx, static_cast<int>(y0 + f * (y1 - y0)) + dy, c);
+    }
+  };
+  const Vec3 colours[4] = {{0.85f, 0.2f, 0.2f}, {0.2f, 0.6f, 0.2f}, {0.2f, 0.3f, 0.85f}, {0.6f, 0.3f, 0.7f}};
+  struct Label {
+    int x, y;
+    std::string text;
+    Vec3 colour;
+  };
+  std::vector<Label> labels;
+  for (size_t di = 0; di < demos.size(); ++di) {
+    const int ox = static_cast<int>(di) * panel_w;
+    double top = 1.0;
+    for (const Measurement& x : m)
+      if (x.demo == demos[di] && x.mode == Mode::kPoint) top = std::max(top, x.fps.median);
+    top = std::pow(2.0, std::ceil(std::log2(top)));
+    const float x_left = ox + margin, x_right = ox + panel_w - 20, y_bottom = panel_h - 40, y_top = 30;
+    auto px = [&](int tile) { return x_left + (x_right - x_left) * static_cast<float>(std::log2(tile / 8.0) / 7.0); };
+    auto py = [&](double fps) { return y_bottom - (y_bottom - y_top) * static_cast<float>(fps / top); };
+    const Vec3 axis(0.3f);
+    line(x_left, y_bottom, x_right, y_bottom, axis, 1);
+    line(x_left, y_bottom, x_left, y_top, axis, 1);
+    for (const int tile : kTiles) {
+      line(px(tile), y_bottom, px(tile), y_bottom + 4, axis, 1);
+      labels.push_back({static_cast<int>(px(tile)) - 8, static_cast<int>(y_bottom) + 16, std::to_string(tile), axis});
+    }
+    for (int k = 0; k <= 4; ++k) {
+      const double fps = top * k / 4.0;
+      line(x_left - 4, py(fps), x_left, py(fps), axis, 1);
+      labels.push_back({ox + 8, static_cast<int>(py(fps)) + 4, format("%.3g", fps), axis});
+    }
+    labels.push_back({ox + margin, 18, demos[di] + ": FPS vs tile size (point light)", axis});
+    labels.push_back({static_cast<int>(x_right) - 40, panel_h - 6, "tile", axis});
+    for (size_t si = 0; si < o.sizes.size(); ++si) {
+      const Vec3& c = colours[si % 4];
+      float last_x = -1, last_y = -1;
+      for (const int tile : kTiles)
+        for (const Measurement& x : m)
+          if (x.demo == demos[di] && x.mode == Mode::kPoint && x.size == o.sizes[si] && x.tile == tile) {
+            const float X = px(tile), Y = py(x.fps.median);
+            if (last_x >= 0) line(last_x, last_y, X, Y, c, 2);
+            line(X - 2, Y, X + 2, Y, c, 4);
+            last_x = X, last_y = Y;
+          }
+      labels.push_back({static_cast<int>(x_right) - 70, 40 + 16 * static_cast<int>(si),
+                        std::to_string(o.sizes[si]) + " px", c});
+    }
+  }
+  OIIO::ImageBuf buffer(OIIO::ImageSpec(width, height, 3, OIIO::TypeDesc::FLOAT), rgb.data());
+  OIIO::ImageBuf chart;
+  chart.copy(buffer);
+  bool labelled = true;
+  for (const Label& l : labels) {
+    const float c[3] = {l.colour.x, l.colour.y, l.colour.z};
+    labelled = labelled && OIIO::ImageBufAlgo::render_text(chart, l.x, l.y, l.text, 13, "DejaVuSans", c);
+  }
+  if (!labelled) std::fprintf(stderr, "zrak bench: no font for the chart's labels (install fonts-dejavu-core)\n");
+  std::vector<float> pixels(rgb.size());
+  chart.get_pixels(OIIO::ROI(0, width, 0, height, 0, 1, 0, 3), OIIO::TypeDesc::FLOAT, pixels.data());
+  // Written as colours, not radiance: write_image encodes linear values to sRGB, so decode.
+  for (float& v : pixels) v = v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);
+  write_image(path, width, height, pixels);
+}
+
+}  // namespace
+
+int run_bench_demos(const DemoBenchOptions& o) {
+  if (o.runs < 1 || o.frames < 1) throw Error("--runs and --frames must be at least 1");
+  const std::vector<std::string> demos = o.demos.empty() ? demo::demo_names() : o.demos;
+  const std::string csv = (std::filesystem::path(o.out_dir) / "demos_fps.csv").string();
+  const std::string png = (std::filesystem::path(o.out_dir) / "demos_fps.png").string();
+  std::filesystem::create_directories(o.out_dir);
+  check_writable_path(csv);
+  check_writable_path(png);
+  ClContext cl(select_device(o.device));
+  std::printf("zrak bench --demos on %s (%s, %u compute units)\n", cl.device().name.c_str(),
+              cl.device().platform_name.c_str(), cl.device().compute_units);
+  std::vector<Measurement> m;
+  for (const std::string& name : demos) bench_demo(cl, name, o, &m);
+  print_tables(m, demos, o);
+  write_csv(csv, m);
+  write_chart(png, m, demos, o);
+  std::printf("\nwritten: %s, %s\n", csv.c_str(), png.c_str());
+  return 0;
+}
+
+}  // namespace zrak
