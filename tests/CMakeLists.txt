@@ -10,6 +10,9 @@ set(ZRAK_TEST_DEFS
 file(GLOB_RECURSE ZRAK_HOST_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/host/*_test.cpp)
 add_executable(zrak_host_tests support/catch_main.cpp support/test_meshes.cpp ${ZRAK_HOST_TEST_SOURCES})
 target_link_libraries(zrak_host_tests PRIVATE zrak_core Catch2::Catch2)
+if(TARGET zrak_demo_input)  # the demos' key mapping and scripts: no OpenCL, no GL
+  target_link_libraries(zrak_host_tests PRIVATE zrak_demo_input)
+endif()
 target_include_directories(zrak_host_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(zrak_host_tests PRIVATE ${ZRAK_TEST_DEFS})
 catch_discover_tests(zrak_host_tests TEST_PREFIX "host: ")

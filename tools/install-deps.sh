@@ -11,6 +11,7 @@ packages=(
   libassimp-dev libglm-dev libopenimageio-dev nlohmann-json3-dev
   catch2 libcli11-dev libembree-dev
   libglfw3-dev libimgui-dev
+  xvfb xauth libgl1-mesa-dri libglx-mesa0 openimageio-tools fonts-dejavu-core
 )
 
 missing=()

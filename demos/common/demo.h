@@ -31,8 +31,9 @@ struct DemoInput {
   float throttle = 0.0f;    // driving: -1 (brake/reverse) … 1 (accelerate)
   float steer = 0.0f;       // driving: -1 (left) … 1 (right)
   Vec3 light_move{0.0f};    // terrain: move the light by this (world units per second)
-  int clip = -1;            // robot: ≥ 0 switches to that clip
-  bool cycle_clips = false; // robot: play every clip in turn
+  int clip = -1;            // robot: ≥ 0 switches to that clip (only on the frame its key is pressed)
+  bool cycle_clips = false; // robot: play every clip in turn (a level: true while cycling is on;
+                            // C toggles it, a number key turns it off)
 };
 
 class Demo {

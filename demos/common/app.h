@@ -1,0 +1,32 @@
+// The demos' program: a window (GLFW + OpenGL + a Dear ImGui panel) or a headless run, one
+// frame at a time:  input → demo->update(t, input, scene) → renderer.set_instances /
+// set_camera / set_lights → renderer.render(settings).
+//
+//   zrak-terrain [--device N|name] [--size WxH] [--frames N] [--out DIR] [--script FILE]
+//                [--fps-log] [--dt S] [--gl auto|3.3|2.1]
+//   zrak-terrain --headless --frames 30 --out out/terrain      # no display needed
+//   zrak-robot --model scenes/characters/dwarf/dwarf1.ms3d
+//
+// Window: OpenGL 3.3 core when the driver gives it, else a 2.1 (compatibility) context
+// (--gl forces either); vsync off. The frame is rendered at --size (default: the demo's
+// settings) and shown letterboxed in the window as a texture; the panel's "follow window"
+// renders at the window's size × a scale instead. Keys: demos/common/input.h (H shows them).
+// A frame that throws is reported in the panel and the last good frame stays. --frames N
+// quits after N frames. Screenshots (P / F12 / the script's `screenshot`) go to
+// OUT/screenshot_NNNN.png (the rendered image) and OUT/window_NNNN.png (the window's pixels).
+// Without a display the window mode fails with one message suggesting --headless.
+//
+// Headless: renders --frames N (default 30) with time advancing --dt S per frame (default
+// 1/30 s), applying --script events (demos/common/script.h), writes OUT/frame_NNNN.png and
+// OUT/frames.csv (frame, time, update ms, render ms, ms per stage, rays, Mrays/s) and prints
+// the frame rate. --fps-log prints a line per frame (headless) or per second (window, which
+// then also writes OUT/frames.csv). OUT defaults to out/<demo>.
+#pragma once
+
+#include <string>
+
+namespace zrak::demo {
+
+int run_demo_app(int argc, char** argv, const std::string& demo_name);
+
+}  // namespace zrak::demo
