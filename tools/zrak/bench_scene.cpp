@@ -1,4 +1,4 @@
-// `zrak bench --scene FILE`: the renderer's stages on a whole scene, the thesis's three
+// `zrak bench --scene FILE|demo:NAME`: the renderer's stages on a whole scene, the thesis's three
 // configurations (point light; area light with 16 samples; point light with 4× anti-aliasing)
 // at each size: frame time, and per stage its device time, rays and Mrays/s.
 #include <array>
@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "demos/common/demo.h"
 #include "host/cl/context.h"
 #include "host/core/check.h"
 #include "host/render/renderer.h"
@@ -103,7 +104,9 @@ void bench_config(ClContext& cl, const Scene& base, const Config& c, int size, c
 
 int run_bench_scene(const SceneBenchOptions& o) {
   if (o.runs < 1) throw Error("--runs must be at least 1");
-  const Scene scene = load_scene(o.scene);
+  // "demo:NAME": a demo's scene (demos/common/demo.h) as it stands at time 0.
+  const Scene scene = o.scene.rfind("demo:", 0) == 0 ? demo::make_demo(o.scene.substr(5))->build().scene
+                                                     : load_scene(o.scene);
   ClContext cl(select_device(o.device));
   std::printf("zrak bench --scene %s on %s (%s), median of %d runs after a warm-up\n", o.scene.c_str(),
               cl.device().name.c_str(), cl.device().platform_name.c_str(), o.runs);

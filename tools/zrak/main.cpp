@@ -84,7 +84,7 @@ int main(int argc, char** argv) {
   zrak::SceneBenchOptions scene_bench;
   CLI::Option* bench_mesh = bench_cmd->add_option("--mesh", bench.mesh, "Mesh file: traversal rates beside Embree");
   CLI::Option* bench_scene = bench_cmd->add_option("--scene", scene_bench.scene,
-      "Scene file: the renderer's stages (point light, area light ×16, 4× AA)");
+      "Scene file (or demo:terrain|driving|robot): the renderer's stages (point light, area light ×16, 4× AA)");
   bench_mesh->excludes(bench_scene);
   zrak::DemoBenchOptions demo_bench;
   bool bench_demos = false;
