@@ -18,7 +18,7 @@ inline float3 zk_phong(float3 n, float3 v, float3 l, float3 e, float3 kd_c, floa
   if (!(ndl > 0.0f)) return (float3)(0.0f);
   const float3 r = 2.0f * ndl * n - l; /* reflect(-L, N) */
   const float rdv = dot(r, v);
-  const float spec = rdv > 0.0f ? ks * pow(rdv, shininess) : 0.0f;
+  const float spec = ks > 0.0f && rdv > 0.0f ? ks * pow(rdv, shininess) : 0.0f; /* pow is dear */
   return e * (kd_c * ndl + (float3)(spec)); /* specular in the light's colour */
 }
 
@@ -163,9 +163,14 @@ __kernel void shade_surface(uint first, uint end, __global const DevRay* rays, _
     const uint rays_out = gloss > 0.0f && path.depth == 0u ? max(1u, frame.glossy_samples) : 1u;
     const float3 w = reflect_weight / (float)rays_out;
     /* An orthonormal frame around the mirror direction, for the glossy cone. */
-    const float3 helper = fabs(mirror.x) > 0.5f ? (float3)(0.0f, 1.0f, 0.0f) : (float3)(1.0f, 0.0f, 0.0f);
-    const float3 t1 = normalize(cross(mirror, helper)), t2 = cross(mirror, t1);
-    const float cos_max = cos(gloss);
+    float3 t1 = (float3)(0.0f), t2 = (float3)(0.0f);
+    float cos_max = 1.0f;
+    if (rays_out > 1u) {
+      const float3 helper = fabs(mirror.x) > 0.5f ? (float3)(0.0f, 1.0f, 0.0f) : (float3)(1.0f, 0.0f, 0.0f);
+      t1 = normalize(cross(mirror, helper));
+      t2 = cross(mirror, t1);
+      cos_max = cos(gloss);
+    }
     const uint slot0 = atomic_add(next_count, rays_out);
     for (uint g = 0; g < rays_out; ++g) {
       float3 dir = mirror;
