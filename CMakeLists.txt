@@ -46,11 +46,7 @@ enable_testing()
 add_subdirectory(kernels)  # before host/: defines ZRAK_EMBEDDED_KERNELS_CPP
 add_subdirectory(host)
 # The demos: their scenes (no window; the CLI's bench and the tests use them), then the app.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/demos/scenes/CMakeLists.txt)
-  add_subdirectory(demos/scenes)
-endif()
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/demos/CMakeLists.txt)
-  add_subdirectory(demos)
-endif()
+add_subdirectory(demos/scenes)
+add_subdirectory(demos)
 add_subdirectory(tools)
 add_subdirectory(tests)

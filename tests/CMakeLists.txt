@@ -10,9 +10,8 @@ set(ZRAK_TEST_DEFS
 file(GLOB_RECURSE ZRAK_HOST_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/host/*_test.cpp)
 add_executable(zrak_host_tests support/catch_main.cpp support/test_meshes.cpp ${ZRAK_HOST_TEST_SOURCES})
 target_link_libraries(zrak_host_tests PRIVATE zrak_core Catch2::Catch2)
-if(TARGET zrak_demo_input)  # the demos' key mapping and scripts: no OpenCL, no GL
-  target_link_libraries(zrak_host_tests PRIVATE zrak_demo_input)
-endif()
+# The demos' key mapping and scripts: no OpenCL, no GL.
+target_link_libraries(zrak_host_tests PRIVATE zrak_demo_input)
 target_include_directories(zrak_host_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(zrak_host_tests PRIVATE ${ZRAK_TEST_DEFS})
 catch_discover_tests(zrak_host_tests TEST_PREFIX "host: ")
@@ -24,9 +23,7 @@ target_link_libraries(zrak_cl_tests PRIVATE zrak_cl Catch2::Catch2)
 if(TARGET zrak_embree)
   target_link_libraries(zrak_cl_tests PRIVATE zrak_embree)
 endif()
-if(TARGET zrak_demos)
-  target_link_libraries(zrak_cl_tests PRIVATE zrak_demos)
-endif()
+target_link_libraries(zrak_cl_tests PRIVATE zrak_demos)
 target_include_directories(zrak_cl_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(zrak_cl_tests PRIVATE ${ZRAK_TEST_DEFS})
 # Tests share one kernel cache in the build tree (the first test compiles, the rest load).

@@ -134,4 +134,4 @@ zrak_cli_failure("bart: not an AFF file" "zrak bart reads BART's AFF scenes"
 file(WRITE ${BAD}/truncated.aff "v\nfrom 0 0 5\nat 0 0 0\nup 0 1 ")
 zrak_cli_failure("bart: a truncated AFF file" "truncated\\.aff:[0-9]+: "
   ${ZRAK_BIN} bart ${BAD}/truncated.aff --size 8)
-include(${CMAKE_CURRENT_SOURCE_DIR}/demos.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/demos.cmake)
