@@ -160,24 +160,8 @@ class RobotDemo final : public Demo {
     }
 
     // Glass balls orbiting the character: one sphere sub-scene, kBalls instances.
-    Material glass;
-    glass.name = "glass";
-    glass.color = MaterialParam::rgb(Vec3(1.0f));
-    glass.kd = MaterialParam::value(0.03f);
-    glass.ks = MaterialParam::value(0.8f);
-    glass.shininess = MaterialParam::value(200.0f);
-    glass.kr = MaterialParam::value(0.08f);
-    glass.kt = MaterialParam::value(0.9f);
-    glass.ior = MaterialParam::value(1.5f);
-    glass.absorption = MaterialParam::rgb(Vec3(0.2f, 0.1f, 0.03f));
-    SubScene ball;
-    ball.name = "ball";
-    Sphere sphere;
-    sphere.name = "ball";
-    sphere.radius = kBallRadius;
-    sphere.material = add_material(s, glass);
-    ball.spheres.push_back(sphere);
-    const uint32_t ball_sub = add_sub_scene(s, std::move(ball));
+    const uint32_t ball_sub = add_sphere_sub_scene(
+        s, "ball", kBallRadius, add_material(s, glass_material(0.8f, Vec3(0.2f, 0.1f, 0.03f))));
     first_ball_ = s.instances.size();
     for (int i = 0; i < kBalls; ++i) add_instance(s, "ball_" + std::to_string(i), ball_sub);
 

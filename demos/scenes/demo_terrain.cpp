@@ -102,24 +102,8 @@ class TerrainDemo final : public Demo {
     helix_ = add_instance(s, "helix", add_sub_scene(s, std::move(helix)));
 
     // The glass ball: one sphere in a sub-scene, bobbing above the valley floor.
-    Material glass;
-    glass.name = "glass";
-    glass.color = MaterialParam::rgb(Vec3(1.0f));
-    glass.kd = MaterialParam::value(0.03f);
-    glass.ks = MaterialParam::value(0.7f);
-    glass.shininess = MaterialParam::value(200.0f);
-    glass.kr = MaterialParam::value(0.08f);
-    glass.kt = MaterialParam::value(0.9f);
-    glass.ior = MaterialParam::value(1.5f);
-    glass.absorption = MaterialParam::rgb(Vec3(0.25f, 0.08f, 0.05f));
-    SubScene ball;
-    ball.name = "ball";
-    Sphere sphere;
-    sphere.name = "ball";
-    sphere.radius = kBallRadius;
-    sphere.material = add_material(s, glass);
-    ball.spheres.push_back(sphere);
-    ball_ = add_instance(s, "ball", add_sub_scene(s, std::move(ball)));
+    const uint32_t glass = add_material(s, glass_material(0.7f, Vec3(0.25f, 0.08f, 0.05f)));
+    ball_ = add_instance(s, "ball", add_sphere_sub_scene(s, "ball", kBallRadius, glass));
 
     // One point light; as a rectangle (the app's key) it is a 2 × 2 panel facing down.
     Light light;

@@ -182,6 +182,31 @@ uint32_t add_sub_scene(Scene& scene, SubScene s) {
   return static_cast<uint32_t>(scene.sub_scenes.size() - 1);
 }
 
+Material glass_material(float ks, const Vec3& absorption) {
+  Material glass;
+  glass.name = "glass";
+  glass.color = MaterialParam::rgb(Vec3(1.0f));
+  glass.kd = MaterialParam::value(0.03f);
+  glass.ks = MaterialParam::value(ks);
+  glass.shininess = MaterialParam::value(200.0f);
+  glass.kr = MaterialParam::value(0.08f);
+  glass.kt = MaterialParam::value(0.9f);
+  glass.ior = MaterialParam::value(1.5f);
+  glass.absorption = MaterialParam::rgb(absorption);
+  return glass;
+}
+
+uint32_t add_sphere_sub_scene(Scene& scene, const std::string& name, float radius, uint32_t material) {
+  SubScene sub;
+  sub.name = name;
+  Sphere sphere;
+  sphere.name = name;
+  sphere.radius = radius;
+  sphere.material = material;
+  sub.spheres.push_back(sphere);
+  return add_sub_scene(scene, std::move(sub));
+}
+
 size_t add_instance(Scene& scene, const std::string& name, uint32_t sub_scene, const glm::mat4& world_from_object,
                     int material) {
   Instance in;

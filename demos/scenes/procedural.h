@@ -52,6 +52,13 @@ uint32_t add_sub_scene(Scene& scene, SubScene s);
 size_t add_instance(Scene& scene, const std::string& name, uint32_t sub_scene,
                     const glm::mat4& world_from_object = glm::mat4(1.0f), int material = -1);
 
+// Clear glass: kt 0.9, ior 1.5, a little mirror (kr 0.08) and a sharp highlight of `ks`;
+// `absorption` tints it with distance.
+Material glass_material(float ks, const Vec3& absorption);
+
+// A sub-scene of one sphere of `radius` at its origin, of `material`; returns its index.
+uint32_t add_sphere_sub_scene(Scene& scene, const std::string& name, float radius, uint32_t material);
+
 // A MeshObject of one material.
 MeshObject mesh_object(const std::string& name, Mesh mesh, uint32_t material,
                        const glm::mat4& world_from_object = glm::mat4(1.0f));

@@ -32,6 +32,7 @@ bool parse_size(const std::string& s, int& w, int& h) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // tables appear line by line, also through a pipe
   CLI::App app{"zrak — an interactive ray tracer on OpenCL"};
   app.require_subcommand(1);
 
