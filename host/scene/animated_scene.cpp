@@ -9,6 +9,7 @@
 #include "host/anim/character_import.h"
 #include "host/core/check.h"
 #include "host/scene/aff.h"
+#include "host/scene/assimp_import.h"
 #include "host/scene/scene_file.h"
 #include "host/scene/scene_json.h"
 
@@ -102,7 +103,9 @@ AnimatedScene load_animated_scene(const std::string& path) {
     a.apply(a.start_time);
     return a;
   }
-  if (ext == ".ms3d" || ext == ".glb" || ext == ".gltf") {
+  // 3DS files carry keyframer tracks only sometimes: animated ones are characters.
+  const bool animated_3ds = ext == ".3ds" && assimp_import::read(path, false).scene->mNumAnimations > 0;
+  if (ext == ".ms3d" || ext == ".glb" || ext == ".gltf" || animated_3ds) {
     a.scene.source = path;
     a.add_character(std::filesystem::path(path).stem().string(), path, glm::mat4(1.0f));
     // Frame the character as it stands at time 0, lit from above and in front.

@@ -64,7 +64,8 @@ class AnimatedScene {
   std::unique_ptr<AffScene> aff;
 };
 
-// .aff: BART; .ms3d, .glb, .gltf: a character alone, framed by the camera and lit; .json:
+// .aff: BART; .ms3d, .glb, .gltf, a .3ds with keyframer tracks: a character alone, framed by
+// the camera and lit; .json:
 // the scene with its "characters"; anything else load_scene() reads: a static scene.
 AnimatedScene load_animated_scene(const std::string& path);
 

@@ -135,3 +135,7 @@ file(WRITE ${BAD}/truncated.aff "v\nfrom 0 0 5\nat 0 0 0\nup 0 1 ")
 zrak_cli_failure("bart: a truncated AFF file" "truncated\\.aff:[0-9]+: "
   ${ZRAK_BIN} bart ${BAD}/truncated.aff --size 8)
 include(${CMAKE_CURRENT_SOURCE_DIR}/demos.cmake)
+# A 3DS file's keyframer tracks (Assimp exposes them as an animation): its frames move.
+zrak_cli_run("render --frames: a keyframed 3DS file" "frames 0:2 of [0-9]+.*3 frames in"
+  ${ZRAK_BIN} render ${PROJECT_SOURCE_DIR}/tests/data/3ds/RotatingCube.3DS
+  --frames 0:2 -o ${CMAKE_CURRENT_BINARY_DIR}/cube-frames/f_%02d.png --size 24x24)
