@@ -242,14 +242,7 @@ class DrivingDemo final : public Demo {
       s.spheres.push_back(sp);
     }
 
-    Light sun;
-    sun.name = "sun";
-    sun.color = Vec3(1.0f, 0.97f, 0.9f);
-    sun.position = Vec3(20.0f, 40.0f, 25.0f);
-    sun.edge_u = Vec3(6.0f, 0.0f, 0.0f);
-    sun.edge_v = Vec3(0.0f, 0.0f, 6.0f);  // faces down as a rectangle
-    sun.samples = 0;
-    s.lights.push_back(sun);
+    s.lights.push_back(panel_light("sun", Vec3(1.0f, 0.97f, 0.9f), Vec3(20.0f, 40.0f, 25.0f), 6.0f));
 
     s.settings.width = s.settings.height = 512;
     s.settings.max_depth = 3;

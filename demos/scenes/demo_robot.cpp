@@ -165,14 +165,7 @@ class RobotDemo final : public Demo {
     first_ball_ = s.instances.size();
     for (int i = 0; i < kBalls; ++i) add_instance(s, "ball_" + std::to_string(i), ball_sub);
 
-    Light light;
-    light.name = "key";
-    light.color = Vec3(1.0f, 0.97f, 0.92f);
-    light.position = Vec3(4.0f, 9.0f, 6.0f);
-    light.edge_u = Vec3(2.0f, 0.0f, 0.0f);
-    light.edge_v = Vec3(0.0f, 0.0f, 2.0f);  // faces down as a rectangle
-    light.samples = 0;
-    s.lights.push_back(light);
+    s.lights.push_back(panel_light("key", Vec3(1.0f, 0.97f, 0.92f), Vec3(4.0f, 9.0f, 6.0f), 2.0f));
 
     s.camera = look_at(Vec3(0.0f, 2.6f, 8.0f), Vec3(0.0f, 1.4f, 0.0f), 50.0f);
     s.settings.width = s.settings.height = 512;

@@ -106,15 +106,7 @@ class TerrainDemo final : public Demo {
     ball_ = add_instance(s, "ball", add_sphere_sub_scene(s, "ball", kBallRadius, glass));
 
     // One point light; as a rectangle (the app's key) it is a 2 × 2 panel facing down.
-    Light light;
-    light.name = "sun";
-    light.type = LightType::kPoint;
-    light.color = Vec3(1.0f, 0.97f, 0.9f);
-    light.position = kLightStart;
-    light.edge_u = Vec3(2.0f, 0.0f, 0.0f);
-    light.edge_v = Vec3(0.0f, 0.0f, 2.0f);  // edge_u × edge_v = −y: lights what is below
-    light.samples = 0;                        // an area light takes RenderSettings::area_light_samples
-    s.lights.push_back(light);
+    s.lights.push_back(panel_light("sun", Vec3(1.0f, 0.97f, 0.9f), kLightStart, 2.0f));
 
     s.camera = look_at(Vec3(1.5f, 3.2f, 8.5f), Vec3(0.0f, 0.7f, 0.0f), 50.0f);
     s.settings.width = s.settings.height = 512;

@@ -182,6 +182,18 @@ uint32_t add_sub_scene(Scene& scene, SubScene s) {
   return static_cast<uint32_t>(scene.sub_scenes.size() - 1);
 }
 
+Light panel_light(const std::string& name, const Vec3& color, const Vec3& position, float side) {
+  Light light;
+  light.name = name;
+  light.type = LightType::kPoint;
+  light.color = color;
+  light.position = position;
+  light.edge_u = Vec3(side, 0.0f, 0.0f);
+  light.edge_v = Vec3(0.0f, 0.0f, side);
+  light.samples = 0;  // as an area light: RenderSettings::area_light_samples
+  return light;
+}
+
 Material glass_material(float ks, const Vec3& absorption) {
   Material glass;
   glass.name = "glass";

@@ -59,6 +59,10 @@ Material glass_material(float ks, const Vec3& absorption);
 // A sub-scene of one sphere of `radius` at its origin, of `material`; returns its index.
 uint32_t add_sphere_sub_scene(Scene& scene, const std::string& name, float radius, uint32_t material);
 
+// A point light at `position`; made a rectangle (the app's light-type key) it is a
+// side × side panel facing down (edge_u × edge_v = −y) with the settings' sample count.
+Light panel_light(const std::string& name, const Vec3& color, const Vec3& position, float side);
+
 // A MeshObject of one material.
 MeshObject mesh_object(const std::string& name, Mesh mesh, uint32_t material,
                        const glm::mat4& world_from_object = glm::mat4(1.0f));
