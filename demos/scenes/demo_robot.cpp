@@ -37,20 +37,14 @@ Mesh pillar(float radius, float height, int sides, int rings) {
       m.positions.emplace_back(r * std::cos(a), y, -r * std::sin(a));
       m.uvs.emplace_back(float(k) / sides, float(j) / rings);
     }
-  const int row = sides + 1;
-  for (int j = 0; j < rings; ++j)
-    for (int k = 0; k < sides; ++k) {
-      const uint32_t a = j * row + k, b = a + 1, c = a + row, d = c + 1;
-      m.triangles.emplace_back(a, b, d);
-      m.triangles.emplace_back(a, d, c);
-    }
+  add_grid_triangles(m, rings, sides);
   // Caps: a fan around a centre vertex each.
   for (int cap = 0; cap < 2; ++cap) {
     const float y = cap ? height : 0.0f;
     const uint32_t centre = static_cast<uint32_t>(m.positions.size());
     m.positions.emplace_back(0.0f, y, 0.0f);
     m.uvs.emplace_back(0.5f, 0.5f);
-    const uint32_t first = static_cast<uint32_t>(cap ? rings * row : 0);
+    const uint32_t first = static_cast<uint32_t>(cap ? rings * (sides + 1) : 0);
     for (int k = 0; k < sides; ++k) {
       if (cap) m.triangles.emplace_back(centre, first + k, first + k + 1);
       else m.triangles.emplace_back(centre, first + k + 1, first + k);

@@ -40,7 +40,6 @@ void smooth_normals(Mesh& mesh) {
 Mesh heightfield(int n, float size, const std::function<float(float, float)>& height) {
   ZK_ASSERT(n >= 1, "a heightfield has at least one quad");
   Mesh mesh;
-  const int row = n + 1;
   for (int j = 0; j <= n; ++j)
     for (int i = 0; i <= n; ++i) {
       const float u = float(i) / n, v = float(j) / n;
@@ -48,15 +47,19 @@ Mesh heightfield(int n, float size, const std::function<float(float, float)>& he
       mesh.positions.emplace_back(x, height(x, z), z);
       mesh.uvs.emplace_back(u, v);
     }
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) {
-      const uint32_t a = j * row + i, b = a + 1, c = a + row, d = c + 1;
-      // Counter-clockwise seen from above (+y): v grows towards −z.
-      mesh.triangles.emplace_back(a, b, d);
-      mesh.triangles.emplace_back(a, d, c);
-    }
+  add_grid_triangles(mesh, n, n);  // counter-clockwise seen from above (+y): v grows towards −z
   smooth_normals(mesh);
   return mesh;
+}
+
+void add_grid_triangles(Mesh& mesh, int rows, int columns, bool flip) {
+  const uint32_t row = static_cast<uint32_t>(columns) + 1;
+  for (uint32_t j = 0; j < static_cast<uint32_t>(rows); ++j)
+    for (uint32_t i = 0; i < static_cast<uint32_t>(columns); ++i) {
+      const uint32_t a = j * row + i, b = a + 1, c = a + row, d = c + 1;
+      mesh.triangles.push_back(flip ? glm::uvec3(a, d, b) : glm::uvec3(a, b, d));
+      mesh.triangles.push_back(flip ? glm::uvec3(a, c, d) : glm::uvec3(a, d, c));
+    }
 }
 
 Mesh helix_tube(float radius, float height, float turns, float tube_radius, int segments, int sides) {
@@ -83,13 +86,7 @@ Mesh helix_tube(float radius, float height, float turns, float tube_radius, int 
       mesh.uvs.emplace_back(s * turns, float(k) / sides);
     }
   }
-  const int row = sides + 1;
-  for (int i = 0; i < segments; ++i)
-    for (int k = 0; k < sides; ++k) {
-      const uint32_t a = i * row + k, b = a + 1, c = a + row, d = c + 1;
-      mesh.triangles.emplace_back(a, c, d);
-      mesh.triangles.emplace_back(a, d, b);
-    }
+  add_grid_triangles(mesh, segments, sides, true);
   smooth_normals(mesh);
   // The outward normal is known exactly; orient the triangles' winding consistently with it.
   for (glm::uvec3& t : mesh.triangles) {

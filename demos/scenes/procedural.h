@@ -37,6 +37,11 @@ Mesh box(const Vec3& half);
 // Area-weighted smooth vertex normals from the triangles.
 void smooth_normals(Mesh& mesh);
 
+// Two triangles per cell of a grid of (rows + 1) × (columns + 1) vertices, stored row by row
+// from the mesh's first vertex: (a, b, d), (a, d, c) with b the next vertex in the row and c
+// the one in the next row; `flip` reverses the winding.
+void add_grid_triangles(Mesh& mesh, int rows, int columns, bool flip = false);
+
 // A procedural texture: `texel(u, v)` in [0, 1]² (v = 0 at the bottom row) gives linear RGB.
 Texture procedural_texture(const std::string& label, int width, int height, int channels,
                            const std::function<Vec3(float, float)>& texel);
