@@ -14,7 +14,9 @@ target_link_libraries(zrak_host_tests PRIVATE zrak_core Catch2::Catch2)
 target_link_libraries(zrak_host_tests PRIVATE zrak_demo_input)
 target_include_directories(zrak_host_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(zrak_host_tests PRIVATE ${ZRAK_TEST_DEFS})
-catch_discover_tests(zrak_host_tests TEST_PREFIX "host: ")
+# --warn NoTests: a CTest entry whose name matches no test case fails instead of passing
+# with "No tests ran" (names with ';' once split into entries that ran nothing).
+catch_discover_tests(zrak_host_tests TEST_PREFIX "host: " EXTRA_ARGS --warn NoTests)
 
 file(GLOB_RECURSE ZRAK_CL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cl/*_test.cpp)
 add_executable(zrak_cl_tests support/catch_main.cpp support/test_meshes.cpp support/cl_fixture.cpp
@@ -27,8 +29,15 @@ target_link_libraries(zrak_cl_tests PRIVATE zrak_demos)
 target_include_directories(zrak_cl_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(zrak_cl_tests PRIVATE ${ZRAK_TEST_DEFS})
 # Tests share one kernel cache in the build tree (the first test compiles, the rest load).
-catch_discover_tests(zrak_cl_tests TEST_PREFIX "cl: "
+catch_discover_tests(zrak_cl_tests TEST_PREFIX "cl: " EXTRA_ARGS --warn NoTests
   PROPERTIES ENVIRONMENT "ZRAK_CACHE_DIR=${CMAKE_BINARY_DIR}/test-kernel-cache")
+# The renderer's and the ray queries' tests once more at packet width 1: the one-ray
+# traversal GPUs take (CPUs take 16-ray packets by default, so the tests above would not
+# see a fault in it). traversal_test and animated_scene_test cover widths 1, 8 and 16
+# themselves.
+catch_discover_tests(zrak_cl_tests TEST_PREFIX "cl width 1: " EXTRA_ARGS --warn NoTests
+  TEST_SPEC "renderer:*,instances:*,demos:*,preview:*,camera:*,[embree]"
+  PROPERTIES ENVIRONMENT "ZRAK_CACHE_DIR=${CMAKE_BINARY_DIR}/test-kernel-cache;ZRAK_PACKET_WIDTH=1")
 
 # The CLI as a user runs it: bad input gives one message and a non-zero exit.
 add_subdirectory(cli)

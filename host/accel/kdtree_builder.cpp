@@ -284,6 +284,19 @@ class Builder {
     const F4 sc0 = {scale[0], scale[1], scale[2], scale[0]};
     const F4 sc1 = {scale[2], scale[0], scale[1], scale[2]};
     const F4 zero = splat(0.0f), top = splat(static_cast<float>(nbins - 1));
+    // The planes exactly as the cost loop below computes them: plane i (1 … nbins-1) lies
+    // between bins i-1 and i. Rounding in the scaled coordinate can put a face that lies on
+    // (or within an ulp of) a plane into the bin on the wrong side of it; each bin is then
+    // corrected against the planes themselves, so that the counts are exact: a reference
+    // counts below plane i when its lower face is below it (or it lies in the plane: the
+    // partition sends those below), above when its upper face is above it. A face on a
+    // plane is common: the planes of a symmetric model's box halve it where its mirror
+    // plane is, and the faces of axis-aligned geometry meet the planes of its bounds.
+    float plane_at[3][kMaxBins + 1];
+    for (int a = 0; a < 3; ++a)
+      for (int i = 0; i <= nbins; ++i)
+        plane_at[a][i] = box.min[a] + (box.max[a] - box.min[a]) * static_cast<float>(i) / static_cast<float>(nbins);
+    const int last = nbins - 1;
     for (size_t k = 0; k < n; ++k) {
       const float* p = &refs[k].box.min.x;
       F4 v0, v1;
@@ -295,12 +308,23 @@ class Builder {
       t0 = top < t0 ? top : t0;
       t1 = top < t1 ? top : t1;
       const I4 b0 = __builtin_convertvector(t0, I4), b1 = __builtin_convertvector(t1, I4);
-      ++starts[0][b0[0]];
-      ++starts[1][b0[1]];
-      ++starts[2][b0[2]];
-      ++ends[0][b1[1]];
-      ++ends[1][b1[2]];
-      ++ends[2][b1[3]];
+      const int first[3] = {b0[0], b0[1], b0[2]}, end[3] = {b1[1], b1[2], b1[3]};
+      for (int a = 0; a < 3; ++a) {
+        const float lo = p[a], hi = p[3 + a];
+        const float* const plane = plane_at[a];
+        int s = first[a], e = end[a];
+        if (lo == hi) {  // in a plane: below it
+          while (s > 0 && lo <= plane[s]) --s;
+          while (s < last && lo > plane[s + 1]) ++s;
+        } else {
+          while (s > 0 && lo < plane[s]) --s;
+          while (s < last && lo >= plane[s + 1]) ++s;
+        }
+        while (e > 0 && hi <= plane[e]) --e;
+        while (e < last && hi > plane[e + 1]) ++e;
+        ++starts[a][s];
+        ++ends[a][e];
+      }
     }
     if (n > size_t(INT_MAX)) return find_binned_scalar(box, n, nbins, starts, ends);
 

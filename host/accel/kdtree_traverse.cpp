@@ -72,7 +72,7 @@ DevHit traverse(const KdTree& tree, const DevPrimitive* tris, const DevRay& ray)
       const zk_u32 id = tree.leaf_primitives[offset + i];
       float t, u, v;
       if (intersect_primitive(tris[id], org, dir, ray_tmin, hit.t, t, u, v)) {
-        if (t < hit.t || hit.id == ZK_MISS) hit = {t, id, u, v};
+        if (zk_closer(t, id, hit.t, hit.id)) hit = {t, id, u, v};
         if (kAny) return hit;
       }
     }
@@ -102,7 +102,8 @@ DevHit brute_closest(const DevPrimitive* tris, size_t count, const DevRay& ray) 
   const Vec3 org = ray_org(ray), dir = ray_dir(ray);
   for (size_t i = 0; i < count; ++i) {
     float t, u, v;
-    if (intersect_primitive(tris[i], org, dir, ray.org_tmin.w, hit.t, t, u, v) && (t < hit.t || hit.id == ZK_MISS))
+    if (intersect_primitive(tris[i], org, dir, ray.org_tmin.w, hit.t, t, u, v) &&
+        zk_closer(t, static_cast<zk_u32>(i), hit.t, hit.id))
       hit = {t, static_cast<zk_u32>(i), u, v};
   }
   return hit;

@@ -86,14 +86,14 @@ const char* stage_name(Stage s) {
   return names[static_cast<int>(s)];
 }
 
-Renderer::Renderer(ClContext& cl, const Scene& scene) try
+Renderer::Renderer(ClContext& cl, const Scene& scene, int packet_width) try
     : cl_(cl),
       source_(scene.source),
       camera_(scene.camera),
       light_records_(flatten_lights(scene.lights, scene.source)),
       material_count_(scene.materials.size()),
       geometry_(bake_all(scene)),
-      tracer_(cl, build_accels(geometry_, &tree_stats_)),
+      tracer_(cl, build_accels(geometry_, &tree_stats_), packet_width),
       generate_(cl.program(), "generate_camera_rays"),
       shade_(cl.program(), "shade_surface"),
       accumulate_(cl.program(), "accumulate"),

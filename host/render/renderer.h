@@ -48,8 +48,9 @@ struct RenderStats {
 class Renderer {
  public:
   // Bakes the static geometry and every sub-scene, builds their trees (once), uploads, and
-  // places the scene's instances.
-  Renderer(ClContext& cl, const Scene& scene);
+  // places the scene's instances. packet_width: rays per work item in the traversal
+  // kernels (0: the device's default, see ClContext); the image does not depend on it.
+  Renderer(ClContext& cl, const Scene& scene, int packet_width = 0);
 
   // Moving content, every frame: the scene's instances where they are now (the same
   // sub-scenes as at construction; the static geometry stays put). Rebuilds the top level.

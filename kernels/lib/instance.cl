@@ -97,7 +97,7 @@ inline DevHit zk_scene_traverse(__global const DevTlasNode* tlas, __global const
         object_ray.dir_tmax = (float4)(zk_to_object_vector(inst, dir), best.t);
         const DevHit h = zk_kd_traverse(nodes + inst->node_base, leaves + inst->leaf_base, zk_instance_kd_info(inst), object_ray,
                                         any_hit);
-        if (h.id != ZK_MISS && (h.t < best.t || best.id == ZK_MISS)) {
+        if (h.id != ZK_MISS && zk_closer(h.t, inst->id_base + h.id, best.t, best.id)) {
           best = h;
           best.id = inst->id_base + h.id;
           if (any_hit) return best;
@@ -168,11 +168,12 @@ inline ZkPacketHit zk_scene_traverse_packet(__global const DevTlasNode* tlas, __
         const ZkPacket q = zk_packet_to_object(inst, p, select(best.t, (zk_pf)(-INFINITY), done));
         const ZkPacketHit h = zk_kd_traverse_packet(nodes + inst->node_base, leaves + inst->leaf_base,
                                                     zk_instance_kd_info(inst), &q, any_hit);
-        const zk_pi m = (h.id != (zk_pu)(ZK_MISS)) & ((h.t < best.t) | (best.id == (zk_pu)(ZK_MISS))) & ~done;
+        const zk_pu id = h.id + (zk_pu)(inst->id_base);
+        const zk_pi m = (h.id != (zk_pu)(ZK_MISS)) & ((h.t < best.t) | (id < best.id)) & ~done;
         best.t = select(best.t, h.t, m);
         best.u = select(best.u, h.u, m);
         best.v = select(best.v, h.v, m);
-        best.id = select(best.id, h.id + (zk_pu)(inst->id_base), m);
+        best.id = select(best.id, id, m);
         if (any_hit) {
           done |= m;
           if (all(done)) return best;

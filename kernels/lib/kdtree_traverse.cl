@@ -87,15 +87,17 @@ inline DevHit zk_kd_traverse(__global const DevKdNode* nodes, __global const Dev
       }
       continue;
     }
-    /* Leaf: test its primitives against the whole ray interval, keep the closest. */
+    /* Leaf: test its primitives against the whole ray interval, keep the closest; of hits
+     * at the same t the lowest id (zk_closer), so the answer does not depend on the order
+     * primitives are tested in. */
     const uint count = zk_node_prim_count(node), offset = zk_node_prim_offset(node);
     for (uint i = 0; i < count; ++i) {
       __global const DevPrimitive* prim = leaf_tris + offset + i;
+      const uint id = as_uint(prim->b.w);
       float t, u, v;
-      if (zk_intersect_primitive(prim, org, dir, ray_tmin, hit.t, &t, &u, &v) &&
-          (t < hit.t || hit.id == ZK_MISS)) {
+      if (zk_intersect_primitive(prim, org, dir, ray_tmin, hit.t, &t, &u, &v) && zk_closer(t, id, hit.t, hit.id)) {
         hit.t = t;
-        hit.id = as_uint(prim->b.w);
+        hit.id = id;
         hit.u = u;
         hit.v = v;
         if (any_hit) return hit;

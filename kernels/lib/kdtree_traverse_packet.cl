@@ -6,11 +6,13 @@
  * one-ray traversal of kdtree_traverse.cl (ZK_PACKET_WIDTH = 1).
  *
  * Per lane this computes exactly what zk_kd_traverse computes: the same node intervals, the
- * same triangle arithmetic. A packet visits the child below a split first when any of its
- * active rays meets it first; a lane that would have gone the other way still gets its exact interval
- * for each child, so only the speed, never the answer, depends on the packet. (A triangle
- * may be tested for a lane outside that lane's node interval; any hit it reports is a real
- * hit of that ray, so the closest hit stays the closest.) */
+ * same triangle arithmetic, and a leaf's primitives tested only for the lanes whose own
+ * interval reaches it. A packet visits the child below a split first when any of its active
+ * rays meets it first; a lane that would have gone the other way still gets its exact
+ * interval for each child and visits the same leaves, in another order. With ties broken by
+ * id (zk_closer) the closest hit does not depend on that order, so only the speed, never the
+ * answer, depends on the packet a ray is in (tested: the renderer's frames are the same bit
+ * for bit at packet widths 1 and 16). */
 #if ZK_PACKET_WIDTH > 1
 
 #if ZK_PACKET_WIDTH == 16
@@ -71,8 +73,10 @@ inline void zk_clip_slab_packet(zk_pf ta, zk_pf tb, zk_pf* tmin, zk_pf* tmax) {
   *tmax = select(*tmax, hi, hi < *tmax);
 }
 
-/* Wald's test (zk_intersect_triangle) for every lane; updates the lanes it hits closer. */
-inline zk_pi zk_intersect_triangle_packet(__global const DevPrimitive* tri, const ZkPacket* p, ZkPacketHit* hit) {
+/* Wald's test (zk_intersect_triangle) for the lanes in `active`; updates those it hits closer
+ * (zk_closer: nearer, or as near with a lower id). */
+inline zk_pi zk_intersect_triangle_packet(__global const DevPrimitive* tri, const ZkPacket* p, zk_pi active,
+                                          ZkPacketHit* hit) {
   const float4 n = tri->n;
   const uint k = as_uint(n.w);
   if (k > 2u) return (zk_pi)(0);
@@ -82,7 +86,7 @@ inline zk_pi zk_intersect_triangle_packet(__global const DevPrimitive* tri, cons
   const zk_pf dk = zk_pick(k, p->dx, p->dy, p->dz), du = zk_pick(u, p->dx, p->dy, p->dz), dv = zk_pick(v, p->dx, p->dy, p->dz);
   const zk_pf denom = dk + n.x * du + n.y * dv;
   const zk_pf t = (n.z - ok - n.x * ou - n.y * ov) / denom;
-  zk_pi m = (t >= p->tmin) & (t <= hit->t);
+  zk_pi m = active & (t >= p->tmin) & (t <= hit->t);
   if (!any(m)) return m;
   const zk_pf hu = ou + t * du;
   const zk_pf hv = ov + t * dv;
@@ -90,7 +94,7 @@ inline zk_pi zk_intersect_triangle_packet(__global const DevPrimitive* tri, cons
   const zk_pf beta = hu * b.x + hv * b.y + b.z;
   const zk_pf gamma = hu * c.x + hv * c.y + c.z;
   m &= (beta >= 0.0f) & (gamma >= 0.0f) & ~(beta + gamma > 1.0f);
-  m &= (t < hit->t) | (hit->id == (zk_pu)(ZK_MISS));
+  m &= (t < hit->t) | ((zk_pu)(as_uint(b.w)) < hit->id);
   hit->t = select(hit->t, t, m);
   hit->u = select(hit->u, beta, m);
   hit->v = select(hit->v, gamma, m);
@@ -98,8 +102,9 @@ inline zk_pi zk_intersect_triangle_packet(__global const DevPrimitive* tri, cons
   return m;
 }
 
-/* The sphere test (zk_intersect_sphere) for every lane; updates the lanes it hits closer. */
-inline zk_pi zk_intersect_sphere_packet(__global const DevPrimitive* s, const ZkPacket* p, ZkPacketHit* hit) {
+/* The sphere test (zk_intersect_sphere) for the lanes in `active`; updates those it hits closer. */
+inline zk_pi zk_intersect_sphere_packet(__global const DevPrimitive* s, const ZkPacket* p, zk_pi active,
+                                        ZkPacketHit* hit) {
   const float4 n = s->n, b4 = s->b;
   const zk_pf ocx = p->ox - n.x, ocy = p->oy - n.y, ocz = p->oz - n.z;
   const float r2 = b4.y;
@@ -108,7 +113,7 @@ inline zk_pi zk_intersect_sphere_packet(__global const DevPrimitive* s, const Zk
   const zk_pf f = b / a;
   const zk_pf lx = ocx - f * p->dx, ly = ocy - f * p->dy, lz = ocz - f * p->dz;
   const zk_pf disc = r2 - (lx * lx + ly * ly + lz * lz);
-  zk_pi m = disc >= 0.0f;
+  zk_pi m = active & (disc >= 0.0f);
   if (!any(m)) return m;
   const zk_pf c = (ocx * ocx + ocy * ocy + ocz * ocz) - r2;
   const zk_pf q = -b - copysign(sqrt(a * disc), b);
@@ -118,7 +123,7 @@ inline zk_pi zk_intersect_sphere_packet(__global const DevPrimitive* s, const Zk
   const zk_pi far_ok = (far >= p->tmin) & (far <= hit->t);
   const zk_pf t = select(far, near, near_ok);
   m &= near_ok | far_ok;
-  m &= (t < hit->t) | (hit->id == (zk_pu)(ZK_MISS));
+  m &= (t < hit->t) | ((zk_pu)(as_uint(b4.w)) < hit->id);
   hit->t = select(hit->t, t, m);
   hit->u = select(hit->u, (zk_pf)(0.0f), m);
   hit->v = select(hit->v, (zk_pf)(0.0f), m);
@@ -225,8 +230,10 @@ inline ZkPacketHit zk_kd_traverse_packet(__global const DevKdNode* nodes, __glob
         const uint count = zk_node_prim_count(node), offset = zk_node_prim_offset(node);
         for (uint i = 0; i < count; ++i) {
           __global const DevPrimitive* prim = leaf_tris + offset + i;
-          const zk_pi m = as_uint(prim->n.w) == ZK_PRIM_SPHERE ? zk_intersect_sphere_packet(prim, p, &hit)
-                                                               : zk_intersect_triangle_packet(prim, p, &hit);
+          /* Only the lanes whose own interval reaches this leaf: each lane tests exactly
+           * the leaves its one-ray traversal would, whatever its packet. */
+          const zk_pi m = as_uint(prim->n.w) == ZK_PRIM_SPHERE ? zk_intersect_sphere_packet(prim, p, active, &hit)
+                                                               : zk_intersect_triangle_packet(prim, p, active, &hit);
           if (any_hit) {
             done |= m;
             if (all(done)) return hit;

@@ -121,6 +121,15 @@ typedef struct DevHit {
   zk_f32 v;  /* offset 12: barycentric weight of vertex 2 */
 } DevHit;    /* total: 16 bytes */
 
+/* Whether a hit (t, id), found with t <= best_t, replaces the closest so far (best_t,
+ * best_id): nearer, or as near with a lower id (a miss has the highest). Every traversal —
+ * one ray, packets, the top level, the host references — breaks ties so, which makes the
+ * closest hit a function of the ray alone, not of the order leaves, primitives or instances
+ * were visited in (a packet visits in an order its other rays decide). */
+static ZK_INLINE int zk_closer(zk_f32 t, zk_u32 id, zk_f32 best_t, zk_u32 best_id) {
+  return t < best_t || id < best_id;
+}
+
 /* ---------------------------------------------------------------------------------------
  * A texture in the one texel buffer (linear float, rows top to bottom, `channels` floats a
  * texel). Sampled in code, bilinear, by kernels/lib/texture.cl (host reference:

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <vector>
 
 #include "host/render/renderer.h"
@@ -33,6 +34,14 @@ void check_picture(const std::vector<float>& rgb) {
   CHECK(values[values.size() / 2] > 0.05f);  // most of the frame is lit, not background
 }
 
+// Values that differ in any bit (a printable count where == on the vectors prints them all).
+size_t differing_values(const std::vector<float>& a, const std::vector<float>& b) {
+  if (a.size() != b.size()) return std::max(a.size(), b.size());
+  size_t n = 0;
+  for (size_t i = 0; i < a.size(); ++i) n += std::memcmp(&a[i], &b[i], sizeof(float)) != 0;
+  return n;
+}
+
 double mean_difference(const std::vector<float>& a, const std::vector<float>& b) {
   double d = 0.0;
   for (size_t i = 0; i < a.size(); ++i) d += std::fabs(a[i] - b[i]);
@@ -56,9 +65,36 @@ TEST_CASE("animated scenes: a frame of BART's Robots and Kitchen renders, and la
     const std::vector<float> later = render_at(a, renderer, s, a.frame_time(500));
     check_picture(later);
     CHECK(mean_difference(first, later) > 0.02);
-    // The same time again gives the same frame, bit for bit: the update is a function of t.
-    const std::vector<float> again = render_at(a, renderer, s, a.frame_time(100));
-    CHECK(mean_difference(first, again) == 0.0);
+  }
+}
+
+// The README promises the same image bit for bit. A frame is a function of the scene at t
+// alone: not of the frames rendered before it (buffers reused), nor of the order rays reach
+// the queues (atomic slots) and so the packets they are traced in, nor of the packet width.
+// (Before ties between hits at the same t were broken by id, Kitchen's frame 100 came out
+// two ways, about one run in eight: 50 repeats catch a 1-in-10 flake 99.5 % of the time.)
+TEST_CASE("animated scenes: the same time gives the same frame bit for bit, 50 times over and at packet widths 1, 8, 16",
+          "[cl]") {
+  for (const char* path : {ZRAK_SOURCE_DIR "/scenes/bart/robots/aff/Robot.aff",
+                           ZRAK_SOURCE_DIR "/scenes/bart/kitchen/aff/kitchen.aff"}) {
+    CAPTURE(path);
+    AnimatedScene a = load_animated_scene(path);
+    RenderSettings s = a.scene.settings;
+    s.width = s.height = 48;
+    s.max_depth = 2;
+    Renderer renderer(test_cl_context(), a.scene);
+    const std::vector<float> first = render_at(a, renderer, s, a.frame_time(100));
+    int differing_runs = 0;
+    for (int run = 0; run < 50; ++run) {
+      render_at(a, renderer, s, a.frame_time(500));
+      differing_runs += differing_values(render_at(a, renderer, s, a.frame_time(100)), first) != 0;
+    }
+    CHECK(differing_runs == 0);
+    for (int width : {1, 8, 16}) {
+      CAPTURE(width);
+      Renderer other(test_cl_context(), a.scene, width);
+      CHECK(differing_values(render_at(a, other, s, a.frame_time(100)), first) == 0);
+    }
   }
 }
 

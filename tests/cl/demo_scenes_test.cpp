@@ -289,9 +289,15 @@ TEST_CASE("demos: robot renders, its balls orbit, and the clip changes its pose"
 // Not run by default (`zrak_cl_tests "[.demo-frames]"`): one 512² frame of each demo at its
 // own settings with its point light and with that light as a rectangle (the app's area-light
 // key), times printed, written to $ZRAK_DEMO_OUT/<demo>.png, <demo>-area.png when that is set.
+// Each frame must be a real picture (check_picture), the area light's a different one, and
+// its stats consistent: a positive frame time no smaller than the device time of its stages,
+// one camera ray per pixel and sample, one shadow ray per light sample at most per shaded
+// ray, the same path rays under either light (lights cast no path rays) and, under the area
+// light, over half as many shadow rays per shading point as it has samples.
 TEST_CASE("timing: a full-size frame of each of the three scenes", "[cl][.demo-frames]") {
   const char* out = std::getenv("ZRAK_DEMO_OUT");
   for (const std::string& n : demo_names()) {
+    CAPTURE(n);
     std::unique_ptr<Demo> demo = make_demo(n);
     AnimatedScene a = demo->build();
     demo->update(1.0, DemoInput{}, a);
@@ -299,20 +305,58 @@ TEST_CASE("timing: a full-size frame of each of the three scenes", "[cl][.demo-f
     renderer.set_instances(a.scene.instances);
     renderer.set_camera(a.scene.camera);
     renderer.set_lights(a.scene.lights);
+    const RenderSettings& s = a.scene.settings;
+    const size_t pixels = static_cast<size_t>(s.width) * s.height;
+    REQUIRE(!a.scene.lights.empty());
+    RenderStats point_stats;
+    std::vector<float> point_rgb;
     for (bool area : {false, true}) {
+      CAPTURE(area);
+      int samples_per_light = 1;
       if (area) {
         for (Light& l : a.scene.lights) l.type = LightType::kRectangle;
         renderer.set_lights(a.scene.lights);
+        samples_per_light = 0;
+        for (const Light& l : a.scene.lights)
+          samples_per_light = std::max(samples_per_light, l.samples > 0 ? l.samples : s.area_light_samples);
       }
       RenderStats stats;
-      renderer.render(a.scene.settings, &stats);  // warm-up (queues, kernels)
-      const std::vector<float> rgb = renderer.render(a.scene.settings, &stats);
+      renderer.render(s, &stats);  // warm-up (queues, kernels)
+      const std::vector<float> rgb = renderer.render(s, &stats);
       std::printf("demo %s%s: %dx%d depth %d: %.1f ms (%zu camera, %zu secondary, %zu shadow rays)\n", n.c_str(),
-                  area ? " (area light)" : "", a.scene.settings.width, a.scene.settings.height,
-                  a.scene.settings.max_depth, stats.total_ms, stats.camera_rays, stats.secondary_rays, stats.shadow_rays);
+                  area ? " (area light)" : "", s.width, s.height, s.max_depth, stats.total_ms, stats.camera_rays,
+                  stats.secondary_rays, stats.shadow_rays);
       if (out)
-        write_image(std::string(out) + "/" + n + (area ? "-area" : "") + ".png", a.scene.settings.width,
-                    a.scene.settings.height, rgb);
+        write_image(std::string(out) + "/" + n + (area ? "-area" : "") + ".png", s.width, s.height, rgb);
+
+      REQUIRE(rgb.size() == pixels * 3);
+      check_picture(rgb, s.background);
+      CHECK(std::isfinite(stats.total_ms));
+      CHECK(stats.total_ms > 0.0);
+      double device_ms = 0.0;
+      for (double ms : stats.stage_ms) {
+        CHECK(ms >= 0.0);
+        device_ms += ms;
+      }
+      CHECK(device_ms > 0.0);
+      CHECK(device_ms <= stats.total_ms * 1.01);
+      CHECK(stats.camera_rays == pixels * static_cast<size_t>(s.samples_per_pixel));
+      CHECK(stats.max_depth_reached <= s.max_depth);
+      CHECK(stats.shadow_rays > 0);
+      CHECK(stats.shadow_rays <= (stats.camera_rays + stats.secondary_rays) * a.scene.lights.size() *
+                                     static_cast<size_t>(samples_per_light));
+      if (!area) {
+        point_stats = stats;
+        point_rgb = rgb;
+      } else {
+        CHECK(stats.camera_rays == point_stats.camera_rays);
+        CHECK(stats.secondary_rays == point_stats.secondary_rays);
+        // A small rectangle where the point light was is seen from about the same shading
+        // points, each now casting samples_per_light rays where it cast one (≈ 16× here).
+        CHECK(samples_per_light > 1);
+        CHECK(stats.shadow_rays > point_stats.shadow_rays * static_cast<size_t>(samples_per_light) / 2);
+        CHECK(mean_difference(rgb, point_rgb) > 1e-3);  // soft shadows: another picture
+      }
     }
   }
 }

@@ -38,11 +38,22 @@ struct ClosestAgreement {
   size_t both_hit = 0;
   size_t t_differ = 0;         // both hit, distances more than kRelativeT apart (see above)
   size_t id_differ = 0;        // both hit, another triangle (ties on shared edges; not checked)
+  size_t uv_differ = 0;        // the same triangle, its barycentrics name points too far apart
   double max_rel_t = 0.0;      // over the rays both hit
+  double max_rel_uv = 0.0;     // over the rays that hit the same triangle (see below)
 };
 
-// `radius`: half the mesh's bounds diagonal.
-ClosestAgreement compare_closest(const std::vector<DevRay>& rays, const std::vector<DevHit>& a,
+// The point a hit's barycentrics (u, v) name on its triangle.
+DVec3 barycentric_point(const Mesh& mesh, const DevHit& h) {
+  const DVec3 a(mesh.vertex(h.id, 0)), b(mesh.vertex(h.id, 1)), c(mesh.vertex(h.id, 2));
+  return (1.0 - h.u - h.v) * a + static_cast<double>(h.u) * b + static_cast<double>(h.v) * c;
+}
+
+// `radius`: half the mesh's bounds diagonal. On the same triangle the barycentrics of both
+// engines must name the same point, within the tolerance of t: where a grazing ray's t is
+// uncertain, so is the point, and on a small triangle a small shift is a large change of
+// (u, v); Möller-Trumbore (Embree) and Wald's projection (zrak) round differently.
+ClosestAgreement compare_closest(const Mesh& mesh, const std::vector<DevRay>& rays, const std::vector<DevHit>& a,
                                  const std::vector<DevHit>& b, double radius) {
   ClosestAgreement g;
   g.rays = a.size();
@@ -60,6 +71,12 @@ ClosestAgreement compare_closest(const std::vector<DevRay>& rays, const std::vec
     g.max_rel_t = std::max(g.max_rel_t, rel);
     g.t_differ += rel > kRelativeT ? 1 : 0;
     g.id_differ += a[i].id != b[i].id ? 1 : 0;
+    if (a[i].id == b[i].id) {
+      const double rel_uv = glm::length(barycentric_point(mesh, a[i]) - barycentric_point(mesh, b[i])) /
+                            std::max(distance, radius);
+      g.max_rel_uv = std::max(g.max_rel_uv, rel_uv);
+      g.uv_differ += rel_uv > kRelativeT ? 1 : 0;
+    }
   }
   return g;
 }
@@ -83,10 +100,12 @@ void check_closest(const std::string& what, const Mesh& mesh, const std::vector<
   REQUIRE(tested.size() == rays.size());
   REQUIRE(reference.size() == rays.size());
   const double radius = 0.5 * glm::length(mesh.bounds().extent());
-  const ClosestAgreement g = compare_closest(rays, tested, reference, radius);
-  CAPTURE(what, g.rays, g.hit_miss_differ, g.both_hit, g.t_differ, g.id_differ, g.max_rel_t);
+  const ClosestAgreement g = compare_closest(mesh, rays, tested, reference, radius);
+  CAPTURE(what, g.rays, g.hit_miss_differ, g.both_hit, g.t_differ, g.id_differ, g.uv_differ, g.max_rel_t,
+          g.max_rel_uv);
   CHECK(agrees(g.hit_miss_differ, g.rays));
   CHECK(agrees(g.t_differ, g.both_hit));
+  CHECK(agrees(g.uv_differ, g.both_hit - g.id_differ));
   CHECK(g.both_hit * 10 >= g.rays);  // enough hits for the comparison to mean something
 }
 

@@ -220,7 +220,7 @@ Scene ball_behind_a_slab(bool with_slab, const Vec3& absorption) {
 
 }  // namespace
 
-TEST_CASE("renderer: a slab with η = 1 and σ = 0 is invisible; with σ > 0 it attenuates by exp(-σ·d)", "[cl]") {
+TEST_CASE("renderer: a slab with η = 1 and σ = 0 is invisible — with σ > 0 it attenuates by exp(-σ·d)", "[cl]") {
   RenderSettings s;
   s.width = s.height = 40;
   s.ambient = Vec3(0.1f);
@@ -311,7 +311,7 @@ TEST_CASE("renderer: between two mirrors rays stop at the maximum depth", "[cl]"
   }
 }
 
-TEST_CASE("renderer: glossy reflection of a tiny angle is the mirror; wider angles blur, not brighten", "[cl]") {
+TEST_CASE("renderer: glossy reflection of a tiny angle is the mirror — wider angles blur, not brighten", "[cl]") {
   auto scene_with_gloss = [](float gloss) {
     Scene scene;
     Material floor = phong_material(Vec3(0.2f), 0.2f, 0.0f, 1.0f);
@@ -343,6 +343,53 @@ TEST_CASE("renderer: glossy reflection of a tiny angle is the mirror; wider angl
   }
   CHECK(differ > 1.0);                                     // the wide cone does blur
   CHECK(sum_wide == Approx(sum_mirror).epsilon(0.1));      // but adds no energy
+}
+
+// The glossy cone against its formula. A camera looks at a glossy mirror (no diffuse, no
+// highlight) at 45°; along the mirror direction a black ball subtends a half-angle a. The
+// glossy rays are uniform in the solid angle of the cone of half-angle g, so the fraction
+// that meets the ball is (1 − cos a) / (1 − cos g) when a < g (all of them when a ≥ g), and
+// the pixel is the white background times the fraction that misses. Two ball sizes pin the
+// distribution (uniform in the angle instead would give a / g); a cone of another angle
+// moves both.
+TEST_CASE("renderer: the glossy cone's rays are uniform in its solid angle, of the material's half-angle", "[cl]") {
+  const double gloss = 0.3;
+  auto render_with_ball = [&](double ball_angle, double cone) {
+    Scene scene;
+    Material mirror = phong_material(Vec3(1.0f), 0.0f, 0.0f, 1.0f);
+    mirror.kr = MaterialParam::value(1.0f);
+    mirror.gloss = MaterialParam::value(static_cast<float>(cone));
+    scene.materials.push_back(mirror);
+    scene.materials.push_back(phong_material(Vec3(1.0f), 0.0f, 0.0f, 1.0f));  // black: no light, no ambient
+    // A small mirror: rays leave surfaces 1e-4 of the scene's size above them, which moves
+    // their origin (and the ball's angular size) by 2e-4 of the ball's distance here.
+    scene.meshes.push_back(floor_quad(1.0f, 1));
+    const float distance = 10.0f;
+    const Vec3 mirror_direction = glm::normalize(Vec3(0.0f, 1.0f, -1.0f));
+    scene.spheres.push_back({"ball", "", distance * mirror_direction, distance * static_cast<float>(std::sin(ball_angle)), 2});
+    scene.camera.position = {0.0f, 1.0f, 1.0f};
+    scene.camera.forward = glm::normalize(Vec3(0.0f, -1.0f, -1.0f));
+    scene.camera.up = glm::normalize(Vec3(0.0f, 1.0f, -1.0f));
+    scene.camera.fov_y_degrees = 0.5f;  // every pixel sees the mirror at (0, 0, 0), within 0.01
+    RenderSettings s;
+    s.width = s.height = 4;
+    s.samples_per_pixel = 16;
+    s.glossy_samples = 256;
+    s.max_depth = 1;
+    s.background = Vec3(1.0f);
+    s.ambient = Vec3(1.0f);
+    const std::vector<float> rgb = Renderer(test_cl_context(), scene).render(s);
+    double mean = 0.0;
+    for (const float x : rgb) mean += x / static_cast<double>(rgb.size());
+    return mean;  // 4 × 4 × 16 × 256 = 65,536 glossy rays: a standard error below 0.002
+  };
+  auto missing = [](double a, double g) { return a >= g ? 0.0 : 1.0 - (1.0 - std::cos(a)) / (1.0 - std::cos(g)); };
+  for (const double a : {0.15, 0.25}) {
+    CAPTURE(a);
+    CHECK(render_with_ball(a, gloss) == Approx(missing(a, gloss)).margin(0.008));  // 0.749, 0.304: 4 σ
+  }
+  // The rays stay inside the cone: a ball wider than it blocks them all.
+  CHECK(render_with_ball(0.32, gloss) == Approx(0.0).margin(1e-6));
 }
 
 TEST_CASE("renderer: N jittered samples are the mean of the N one-sample images with the same seeds", "[cl]") {

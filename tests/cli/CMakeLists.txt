@@ -139,3 +139,31 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/demos.cmake)
 zrak_cli_run("render --frames: a keyframed 3DS file" "frames 0:2 of [0-9]+.*3 frames in"
   ${ZRAK_BIN} render ${PROJECT_SOURCE_DIR}/tests/data/3ds/RotatingCube.3DS
   --frames 0:2 -o ${CMAKE_CURRENT_BINARY_DIR}/cube-frames/f_%02d.png --size 24x24)
+
+# What the verbs print and write, opened and parsed (tests/cli/lib.sh; each script says what
+# it checks): devices, bench's three modes, bart's --csv and --out, render --frames' files.
+function(zrak_cli_script name script)
+  add_test(NAME "cli: ${name}" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${script} ${ARGN})
+  set_tests_properties("cli: ${name}" PROPERTIES ENVIRONMENT "ZRAK_CACHE_DIR=${CMAKE_BINARY_DIR}/test-kernel-cache")
+endfunction()
+zrak_cli_script("devices: every device as the README lists it" devices_test.sh ${ZRAK_BIN})
+if(TARGET zrak_embree)
+  set(ZRAK_BENCH_EMBREE embree)
+else()
+  set(ZRAK_BENCH_EMBREE no-embree)
+endif()
+zrak_cli_script("bench --mesh: the table and the agreement with Embree" bench_mesh_test.sh
+  ${ZRAK_BIN} ${PROJECT_SOURCE_DIR}/tests/data/teapot/teapot.obj 128 ${ZRAK_BENCH_EMBREE})
+zrak_cli_script("bench --scene: per configuration and size, the stage table" bench_scene_test.sh
+  ${ZRAK_BIN} ${PROJECT_SOURCE_DIR}/scenes/cornell_spheres.json 16,24 2)
+zrak_cli_script("bart: the --csv rows and the --out frames" bart_outputs_test.sh
+  ${ZRAK_BIN} ${PROJECT_SOURCE_DIR}/scenes/bart/robots/aff/Robot.aff ${CMAKE_CURRENT_BINARY_DIR}/bart-outputs)
+zrak_cli_script("render --frames: the frame files" render_frames_test.sh
+  ${ZRAK_BIN} ${PROJECT_SOURCE_DIR}/scenes/characters/dwarf/dwarf1.ms3d ${CMAKE_CURRENT_BINARY_DIR}/render-frames)
+# bench --demos always measures 512² with the area light and with 4x AA (14 cases, ~30 s on
+# 2 cores, whatever --sizes says): only when asked for.
+option(ZRAK_SLOW_CLI_TESTS "Also run the slow CLI tests (zrak bench --demos, ~30 s)" OFF)
+if(ZRAK_SLOW_CLI_TESTS)
+  zrak_cli_script("bench --demos: demos_fps.csv, the chart and the table" bench_demos_test.sh
+    ${ZRAK_BIN} ${CMAKE_CURRENT_BINARY_DIR}/bench-demos driving 32)
+endif()

@@ -167,11 +167,14 @@ std::vector<DevHit> brute_force(const Mesh& mesh, const std::vector<DevPrimitive
 
 std::vector<DevHit> brute_force(const Mesh& mesh, const std::vector<Sphere3>& spheres,
                                 const std::vector<DevPrimitive>& tris, const std::vector<DevRay>& rays) {
-  constexpr size_t kGroup = 64;
-  std::vector<Bounds3> groups((tris.size() + kGroup - 1) / kGroup);
+  // Primitives in groups of kGroup by the Morton order of their box centres, groups in
+  // super-groups of kGroup: boxes that are tight, so that a ray skips most of them. Since
+  // ties break by id (zk_closer), the order primitives are tested in cannot change the answer.
+  constexpr size_t kGroup = 32;
+  std::vector<Bounds3> boxes(tris.size());
   Bounds3 all;
   for (size_t i = 0; i < tris.size(); ++i) {
-    Bounds3 b;
+    Bounds3& b = boxes[i];
     if (i < mesh.triangle_count()) {
       for (int k = 0; k < 3; ++k) b.extend(mesh.vertex(i, k));
     } else {
@@ -179,37 +182,58 @@ std::vector<DevHit> brute_force(const Mesh& mesh, const std::vector<Sphere3>& sp
       b.min = s.center - Vec3(s.radius);
       b.max = s.center + Vec3(s.radius);
     }
-    groups[i / kGroup].extend(b);
     all.extend(b);
   }
+  auto morton = [&](const Bounds3& b) {
+    uint64_t code = 0;
+    const Vec3 c = (b.center() - all.min) / glm::max(all.extent(), Vec3(1e-30f));
+    uint32_t q[3];
+    for (int a = 0; a < 3; ++a) q[a] = static_cast<uint32_t>(std::clamp(c[a], 0.0f, 1.0f) * 2097151.0f);
+    for (int bit = 20; bit >= 0; --bit)
+      for (int a = 0; a < 3; ++a) code = (code << 1) | ((q[a] >> bit) & 1u);
+    return code;
+  };
+  std::vector<std::pair<uint64_t, uint32_t>> keyed(tris.size());
+  for (size_t i = 0; i < tris.size(); ++i) keyed[i] = {morton(boxes[i]), static_cast<uint32_t>(i)};
+  std::sort(keyed.begin(), keyed.end());
+  std::vector<uint32_t> order(tris.size());
+  for (size_t i = 0; i < tris.size(); ++i) order[i] = keyed[i].second;
+  std::vector<Bounds3> groups((tris.size() + kGroup - 1) / kGroup), supers((groups.size() + kGroup - 1) / kGroup);
+  for (size_t i = 0; i < tris.size(); ++i) groups[i / kGroup].extend(boxes[order[i]]);
   // Padding: far more than the rounding of the slab test below, so it never culls a hit.
   const float pad = all.empty() ? 0.0f : 1e-4f * glm::length(all.extent());
   for (Bounds3& g : groups) g.min -= Vec3(pad), g.max += Vec3(pad);
+  for (size_t g = 0; g < groups.size(); ++g) supers[g / kGroup].extend(groups[g]);
 
   auto trace = [&](const DevRay& ray) {
     DevHit hit{ray.dir_tmax.w, ZK_MISS, 0.0f, 0.0f};
     const Vec3 org = ray_org(ray), dir = ray_dir(ray);
-    for (size_t g = 0; g < groups.size(); ++g) {
-      // Slab test in double, with NaN (origin on a face of an axis-parallel ray) not culling.
+    // Slab test in double, with NaN (origin on a face of an axis-parallel ray) not culling.
+    auto meets = [&](const Bounds3& box) {
       double t0 = ray.org_tmin.w, t1 = ray.dir_tmax.w;
       for (int a = 0; a < 3 && t0 <= t1; ++a) {
         if (dir[a] == 0.0f) {
-          if (org[a] < groups[g].min[a] || org[a] > groups[g].max[a]) t0 = kInfinity;
+          if (org[a] < box.min[a] || org[a] > box.max[a]) t0 = kInfinity;
           continue;
         }
-        double ta = (static_cast<double>(groups[g].min[a]) - org[a]) / dir[a];
-        double tb = (static_cast<double>(groups[g].max[a]) - org[a]) / dir[a];
+        double ta = (static_cast<double>(box.min[a]) - org[a]) / dir[a];
+        double tb = (static_cast<double>(box.max[a]) - org[a]) / dir[a];
         if (ta > tb) std::swap(ta, tb);
         t0 = std::max(t0, ta);
         t1 = std::min(t1, tb);
       }
-      if (t0 > t1) continue;
-      const size_t end = std::min(tris.size(), (g + 1) * kGroup);
-      for (size_t i = g * kGroup; i < end; ++i) {
-        float t, u, v;
-        if (intersect_primitive(tris[i], org, dir, ray.org_tmin.w, hit.t, t, u, v) &&
-            (t < hit.t || hit.id == ZK_MISS))
-          hit = {t, static_cast<zk_u32>(i), u, v};
+      return t0 <= t1;
+    };
+    for (size_t sg = 0; sg < supers.size(); ++sg) {
+      if (!meets(supers[sg])) continue;
+      for (size_t g = sg * kGroup; g < std::min(groups.size(), (sg + 1) * kGroup); ++g) {
+        if (!meets(groups[g])) continue;
+        for (size_t k = g * kGroup; k < std::min(tris.size(), (g + 1) * kGroup); ++k) {
+          const uint32_t i = order[k];
+          float t, u, v;
+          if (intersect_primitive(tris[i], org, dir, ray.org_tmin.w, hit.t, t, u, v) && zk_closer(t, i, hit.t, hit.id))
+            hit = {t, i, u, v};
+        }
       }
     }
     return hit;
@@ -254,14 +278,19 @@ Agreement compare_hits(const std::vector<DevPrimitive>& tris, const std::vector<
       const double rel = std::fabs(static_cast<double>(h.t) - r.t) / std::max(1e-30, std::fabs(static_cast<double>(r.t)));
       if (rel <= tolerance) {
         a.max_rel_t = std::max(a.max_rel_t, rel);
-        if (r.id == h.id) {
-          ++a.same;
+        // The barycentrics the tested hit reports against the triangle's own at that ray.
+        float t, u, v;
+        const bool hit = intersect_primitive(tris[h.id], ray_org(rays[i]), ray_dir(rays[i]), rays[i].org_tmin.w,
+                                             rays[i].dir_tmax.w, t, u, v);
+        const double uv = hit ? std::max(std::fabs(static_cast<double>(h.u) - u), std::fabs(static_cast<double>(h.v) - v))
+                              : 1.0;
+        if (hit) a.max_uv = std::max(a.max_uv, uv);
+        if (r.id == h.id) {  // the right triangle: the barycentrics must be its own too
+          ++(uv <= tolerance ? a.same : a.wrong);
           continue;
         }
         // A tie: the tested triangle really is hit at that distance too.
-        float t, u, v;
-        if (intersect_primitive(tris[h.id], ray_org(rays[i]), ray_dir(rays[i]), rays[i].org_tmin.w,
-                                rays[i].dir_tmax.w, t, u, v) &&
+        if (r.id != h.id && hit && uv <= tolerance &&
             std::fabs(static_cast<double>(t) - r.t) <= tolerance * std::fabs(static_cast<double>(r.t))) {
           ++a.ties;
           continue;

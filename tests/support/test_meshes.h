@@ -38,10 +38,11 @@ std::vector<DevRay> axis_rays(size_t count, uint32_t seed);
 
 namespace zrak::test {
 
-// brute_closest for every ray, on all cores: every triangle in id order, the same answer
-// bit for bit. To be fast enough for 100k rays on 200k triangles it skips runs of 64
-// consecutive triangles whose (padded) bounding box the ray misses, which cannot change the
-// answer; a test checks it against plain brute_closest.
+// brute_closest for every ray, on all cores: the same answer bit for bit. To be fast enough
+// for 100k rays on 200k triangles it skips groups of 32 triangles near one another (and
+// groups of 32 such groups) whose padded bounding box the ray misses, which cannot change
+// the answer, nor can the order it tests the rest in (ties break by id); a test checks it
+// against plain brute_closest.
 std::vector<DevHit> brute_force(const Mesh& mesh, const std::vector<DevPrimitive>& tris,
                                 const std::vector<DevRay>& rays);
 std::vector<DevHit> brute_force(const Mesh& mesh, const std::vector<Sphere3>& spheres,
@@ -53,11 +54,13 @@ struct Agreement {
   size_t same = 0;         // same triangle (t within tolerance)
   size_t ties = 0;         // another triangle at the same distance (shared edge or vertex)
   size_t edge_cases = 0;   // hit/miss differ, but the hit lies within 1e-5 of its triangle's edge
-  size_t wrong = 0;        // anything else
+  size_t wrong = 0;        // anything else, or the right triangle with other barycentrics
   double max_rel_t = 0.0;  // worst relative t difference over same/tie rays
+  double max_uv = 0.0;     // worst barycentric (u, v) difference over same/tie rays
 };
 
-// `tolerance`: relative t difference allowed.
+// `tolerance`: relative t difference allowed; barycentrics may differ by as much in absolute
+// terms (they are weights in [0, 1]).
 Agreement compare_hits(const std::vector<DevPrimitive>& tris, const std::vector<DevRay>& rays,
                        const std::vector<DevHit>& reference, const std::vector<DevHit>& tested, double tolerance);
 

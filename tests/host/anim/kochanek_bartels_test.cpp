@@ -86,6 +86,47 @@ TEST_CASE("a KB spline with tension, bias and uneven spacing gives the hand-comp
   check_vec(spline.evaluate(1.5), DVec3(11.0 / 8.0, 0, 0));
 }
 
+TEST_CASE("a KB spline with tension, continuity and bias all non-zero gives the hand-computed values", "[anim][aff]") {
+  // Keys (t, x): (0, 0), (1, 1) with T = 0.2, C = 0.5, B = 0.25, (3, 3) with T = 0.5, C = −0.5,
+  // B = 0.5, (6, 2). Kochanek & Bartels (1984), BART-AFF-FORMAT §5.2; the one segment, 1 → 2:
+  //   outgoing at key 1: a = 2·(3−1)/(3−0) = 4/3,
+  //     ½(1−T)(1+C)(1+B) = 0.4·1.5·1.25 = 0.75 on P1 − P0 = 1,
+  //     ½(1−T)(1−C)(1−B) = 0.4·0.5·0.75 = 0.15 on Δ = 2:   D⁺ = 4/3 · (0.75 + 0.3) = 1.4
+  //   incoming at key 2: b = 2·(3−1)/(6−1) = 4/5,
+  //     ½(1−T)(1−C)(1+B) = 0.25·1.5·1.5 = 0.5625 on Δ = 2,
+  //     ½(1−T)(1+C)(1−B) = 0.25·0.5·0.5 = 0.0625 on P3 − P2 = −1:   D⁻ = 0.8 · 1.0625 = 0.85
+  //   (with C's sign flipped: D⁺ = 4/3·(0.25 + 0.9) = 1.5333, D⁻ = 0.8·(0.375 − 0.1875) = 0.15)
+  //   u = 0.5 (t = 2):    0.5·1 + 0.125·1.4 + 0.5·3 − 0.125·0.85 = 2.06875
+  //   u = 0.25 (t = 1.5): 0.84375·1 + 0.140625·1.4 + 0.15625·3 − 0.046875·0.85 = 1.46953125
+  //   slopes (per second: the tangent over the segment's 2 s): 0.7 leaving key 1, 0.425 at key 2.
+  const KbSpline spline({{0, {0, 0, 0}, 0, 0, 0}, {1, {1, 0, 0}, 0.2, 0.5, 0.25},
+                         {3, {3, 0, 0}, 0.5, -0.5, 0.5}, {6, {2, 0, 0}, 0, 0, 0}});
+  check_vec(spline.evaluate(2.0), DVec3(2.06875, 0, 0));
+  check_vec(spline.evaluate(1.5), DVec3(1.46953125, 0, 0));
+  const double h = 1e-6;
+  CHECK((spline.evaluate(1.0 + h).x - spline.evaluate(1.0).x) / h == Approx(0.7).margin(1e-5));
+  CHECK((spline.evaluate(3.0).x - spline.evaluate(3.0 - h).x) / h == Approx(0.425).margin(1e-5));
+}
+
+TEST_CASE("a KB key with continuity C ≠ 0 is a corner: its incoming and outgoing slopes differ", "[anim][aff]") {
+  // Keys at t = 0 … 4 (even: every time adjustment is 1), x = 0, 1, 3, 4, 6; key 2 (x = 3) has
+  // C = 0.5, T = B = 0. Its neighbours' differences: P2 − P1 = 2 behind, P3 − P2 = 1 ahead.
+  //   arriving (segment 1 → 2, at u = 1): D⁻ = ½(1−C)·2 + ½(1+C)·1 = 0.5 + 0.75 = 1.25
+  //   leaving  (segment 2 → 3, at u = 0): D⁺ = ½(1+C)·2 + ½(1−C)·1 = 1.5 + 0.25 = 1.75
+  // With C = 0 both would be the Catmull–Rom 1.5; with C = −0.5 they swap (1.75 in, 1.25 out).
+  // Mid-segment 2 → 3 (u = 0.5): key 3's incoming tangent is Catmull–Rom, ½(1 + 2) = 1.5:
+  //   0.5·3 + 0.125·1.75 + 0.5·4 − 0.125·1.5 = 3.53125
+  const KbSpline spline({{0, {0, 0, 0}, 0, 0, 0}, {1, {1, 0, 0}, 0, 0, 0}, {2, {3, 0, 0}, 0, 0.5, 0},
+                         {3, {4, 0, 0}, 0, 0, 0}, {4, {6, 0, 0}, 0, 0, 0}});
+  const double h = 1e-6;
+  const double in = (spline.evaluate(2.0).x - spline.evaluate(2.0 - h).x) / h;
+  const double out = (spline.evaluate(2.0 + h).x - spline.evaluate(2.0).x) / h;
+  CHECK(in == Approx(1.25).margin(1e-5));
+  CHECK(out == Approx(1.75).margin(1e-5));
+  check_vec(spline.evaluate(2.0), DVec3(3, 0, 0));  // still through the key: C bends, it does not jump
+  check_vec(spline.evaluate(2.5), DVec3(3.53125, 0, 0));
+}
+
 TEST_CASE("BART's segment lookup takes the first segment ending after t, even on unsorted keys", "[anim][aff]") {
   // Like Robot1's gun_rot1: times run to 48, jump back to 42 and go on to 50.
   const std::vector<double> times = {0, 0, 48, 42, 50, 50};

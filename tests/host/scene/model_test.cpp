@@ -256,7 +256,7 @@ TEST_CASE("glTF 2.0: metallic and roughness factors of a written file", "[scene]
   CHECK(m.gloss.constant.x == Approx(0.25 * kPi / 4));
 }
 
-TEST_CASE("PLY: vertex colours are ignored; the bunny's triangle count", "[scene]") {
+TEST_CASE("PLY: vertex colours are ignored — the bunny's triangle count", "[scene]") {
   zrak::test::TempDir dir;
   write_text(dir.file("q.ply"),
              "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
@@ -278,7 +278,7 @@ TEST_CASE("PLY: vertex colours are ignored; the bunny's triangle count", "[scene
   CHECK(bunny.triangle_material.size() == 69451);
 }
 
-TEST_CASE("Models: .tri files use the default material; a missing model is an InputError", "[scene]") {
+TEST_CASE("Models: .tri files use the default material — a missing model is an InputError", "[scene]") {
   zrak::test::TempDir dir;
   zrak::Mesh m;
   m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};

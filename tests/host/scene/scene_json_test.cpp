@@ -390,7 +390,7 @@ TEST_CASE("scene json: malformed JSON gives line and column", "[scene]") {
   CHECK_THAT(scene_error(deep), Contains("nested deeper than 256 levels"));
 }
 
-TEST_CASE("scene json: comments and a byte-order mark are accepted; lines still count", "[scene]") {
+TEST_CASE("scene json: comments and a byte-order mark are accepted — lines still count", "[scene]") {
   TempDir dir;
   const Scene s = load_text(dir, "\xEF\xBB\xBF// a scene\n{ /* the camera\n */ \"camera\": {\"fov\": 30}}");
   CHECK(s.camera.fov_y_degrees == Approx(30));
@@ -540,7 +540,7 @@ TEST_CASE("scene json: the examples in docs/scene-format.md", "[scene]") {
 
 // --- Moving content: sub_scenes, instances, characters ---
 
-TEST_CASE("scene json: sub-scenes hold objects in their own space; instances place them", "[scene]") {
+TEST_CASE("scene json: sub-scenes hold objects in their own space — instances place them", "[scene]") {
   TempDir dir;
   write(dir, "models/tri.obj", kTriangleObj);
   write(dir, "parts.json", R"({

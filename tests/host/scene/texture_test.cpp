@@ -87,7 +87,7 @@ TEST_CASE("Bilinear: repeat, clamp and mirror at u = -0.25 and u = 1.25", "[scen
   }
 }
 
-TEST_CASE("Bilinear: RGB interpolates per channel; greyscale fills all three", "[scene]") {
+TEST_CASE("Bilinear: RGB interpolates per channel — greyscale fills all three", "[scene]") {
   // 2x1 RGB: red, then blue.
   const zrak::Texture rgb = make(2, 1, 3, {1, 0, 0, 0, 0, 1}, zrak::TextureWrap::kClamp);
   const zrak::Vec3 mid = zrak::sample_bilinear(rgb, {0.5f, 0.5f});
