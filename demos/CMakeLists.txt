@@ -13,13 +13,14 @@ if(NOT TARGET zrak_imgui)
   target_link_libraries(zrak_imgui INTERFACE ${IMGUI_LIBRARY} ${STB_LIBRARY} ${CMAKE_DL_LIBS})
 endif()
 
-# Input mapping and scripts: pure (no window, no OpenCL). tests/host/demo/ compiles these
-# sources into the host tests (which link zrak_core only).
+# Input mapping and scripts: pure (no window, no OpenCL); the host tests link this library
+# (tests/host/demo/ tests the key mapping and the scripts).
 add_library(zrak_demo_input STATIC common/input.cpp common/script.cpp)
 target_link_libraries(zrak_demo_input PUBLIC zrak_core)
 
-add_library(zrak_demo_app STATIC common/app.cpp)
-target_link_libraries(zrak_demo_app PUBLIC zrak_demo_input zrak_demos zrak_cl glfw OpenGL::GL zrak_imgui CLI11::CLI11)
+add_library(zrak_demo_app STATIC common/app.cpp common/options.cpp common/session.cpp common/headless.cpp
+  common/window.cpp common/gl_window.cpp common/panel.cpp)
+target_link_libraries(zrak_demo_app PUBLIC zrak_demo_input zrak_demos zrak_render glfw OpenGL::GL zrak_imgui CLI11::CLI11)
 
 foreach(demo terrain driving robot)
   add_executable(zrak-${demo} ${demo}/main.cpp)

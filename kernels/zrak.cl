@@ -30,6 +30,11 @@
 #include "stages/accumulate.cl"
 #include "stages/resolve.cl"
 
+/* Kernels only the [cl] tests launch: the layout probe (every shared struct as this device's
+ * compiler lays it out), texture sampling and material evaluation against their host
+ * references. They live in the production program on purpose: the tests then check the very
+ * binary the renderer runs (same options, same cache entry), not a second build of the same
+ * functions. They cost a few kernel entry points and well under 1 % of the build time. */
 #include "tests/probe_layout.cl"
 #include "tests/sample_textures.cl"
 #include "tests/evaluate_materials.cl"

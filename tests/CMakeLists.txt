@@ -9,7 +9,7 @@ set(ZRAK_TEST_DEFS
 
 file(GLOB_RECURSE ZRAK_HOST_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/host/*_test.cpp)
 add_executable(zrak_host_tests support/catch_main.cpp support/test_meshes.cpp ${ZRAK_HOST_TEST_SOURCES})
-target_link_libraries(zrak_host_tests PRIVATE zrak_core Catch2::Catch2)
+target_link_libraries(zrak_host_tests PRIVATE zrak_animated zrak_device zrak_accel Catch2::Catch2)
 # The demos' key mapping and scripts: no OpenCL, no GL.
 target_link_libraries(zrak_host_tests PRIVATE zrak_demo_input)
 target_include_directories(zrak_host_tests PRIVATE ${PROJECT_SOURCE_DIR})
@@ -21,7 +21,7 @@ catch_discover_tests(zrak_host_tests TEST_PREFIX "host: " EXTRA_ARGS --warn NoTe
 file(GLOB_RECURSE ZRAK_CL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cl/*_test.cpp)
 add_executable(zrak_cl_tests support/catch_main.cpp support/test_meshes.cpp support/cl_fixture.cpp
   ${ZRAK_CL_TEST_SOURCES})
-target_link_libraries(zrak_cl_tests PRIVATE zrak_cl Catch2::Catch2)
+target_link_libraries(zrak_cl_tests PRIVATE zrak_render zrak_animated Catch2::Catch2)
 if(TARGET zrak_embree)
   target_link_libraries(zrak_cl_tests PRIVATE zrak_embree)
 endif()

@@ -21,6 +21,10 @@
 // OUT/frames.csv (frame, time, update ms, render ms, ms per stage, rays, Mrays/s) and prints
 // the frame rate. --fps-log prints a line per frame (headless) or per second (window, which
 // then also writes OUT/frames.csv). OUT defaults to out/<demo>.
+//
+// The pieces: options.h (the command line), session.h (the demo, the renderer and one frame),
+// headless.h, window.h (the window's loop), gl_window.h (GLFW, the frame's texture) and
+// panel.h (the ImGui panel).
 #pragma once
 
 #include <string>

@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "host/core/math.h"
-#include "host/scene/animated_scene.h"
+#include "host/animated/animated_scene.h"
 
 namespace zrak::demo {
 

@@ -1,6 +1,6 @@
 // The demos' controls as a pure mapping (no window, no GL): key presses, held keys and mouse
 // motion in, the free camera, the render settings, the light type and the DemoInput out. The
-// window app (app.cpp) turns GLFW events into these calls, the headless app and the script
+// window app (window.cpp, gl_window.cpp) turns GLFW events into these calls, the headless app and the script
 // (script.h) do the same with scripted events, and tests/host/demo/input_test.cpp checks it.
 //
 //   key            action

@@ -8,5 +8,5 @@ add_library(zrak_demos STATIC
   demo_registry.cpp
 )
 target_include_directories(zrak_demos PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(zrak_demos PUBLIC zrak_core)
+target_link_libraries(zrak_demos PUBLIC zrak_animated zrak_accel)
 target_compile_definitions(zrak_demos PRIVATE ZRAK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

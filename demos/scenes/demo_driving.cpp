@@ -15,7 +15,7 @@
 #include "demos/scenes/demo_scenes.h"
 #include "demos/scenes/procedural.h"
 #include "host/core/check.h"
-#include "host/scene/aff.h"
+#include "host/animated/aff.h"
 #include "host/scene/mesh.h"
 
 namespace zrak::demo {

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "host/core/check.h"
-#include "host/device/flatten.h"
+#include "host/accel/primitive.h"
 
 namespace zrak {
 namespace {
@@ -105,21 +105,6 @@ SubSceneAccel build_sub_scene_accel(const Mesh& mesh, const std::vector<Sphere3>
   a.triangle_count = static_cast<uint32_t>(mesh.triangle_count());
   a.tree = build_kdtree(mesh, spheres, options);
   return a;
-}
-
-Bounds3 transform_bounds(const Bounds3& b, const glm::mat4& m) {
-  Bounds3 out;
-  if (b.empty()) return out;
-  for (int c = 0; c < 8; ++c) {
-    const Vec3 corner(c & 1 ? b.max.x : b.min.x, c & 2 ? b.max.y : b.min.y, c & 4 ? b.max.z : b.min.z);
-    out.extend(Vec3(m * glm::vec4(corner, 1.0f)));
-  }
-  // The corners were rounded to float: widen by a few ulps so that the box still holds
-  // every point a transformed ray can reach inside the sub-scene.
-  const Vec3 pad = 1e-6f * (glm::abs(out.min) + glm::abs(out.max)) + Vec3(1e-30f);
-  out.min -= pad;
-  out.max += pad;
-  return out;
 }
 
 std::vector<Bounds3> instance_world_bounds(const std::vector<SubSceneAccel>& subs,

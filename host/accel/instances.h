@@ -1,6 +1,6 @@
-// Moving content's two levels (DESIGN §1) on the host: a sub-scene's acceleration (its own
-// kd-tree over its primitives, in its own space, built once) and the top level, a BVH over
-// the instances' world bounds rebuilt every frame.
+// Moving content's two levels (docs/architecture.md, "Moving content") on the host: a
+// sub-scene's acceleration (its own kd-tree over its primitives, in its own space, built once)
+// and the top level, a BVH over the instances' world bounds rebuilt every frame.
 //
 //   std::vector<SubSceneAccel> subs = {build_sub_scene_accel(mesh, spheres), …};
 //   std::vector<InstancePlacement> placed = {{0, world_from_object}, …};
@@ -45,9 +45,6 @@ struct InstancePlacement {
   glm::mat4 world_from_object{1.0f};
   uint32_t material = ZK_NO_MATERIAL;
 };
-
-// The box around `b`'s eight corners transformed by `m` (empty stays empty).
-Bounds3 transform_bounds(const Bounds3& b, const glm::mat4& m);
 
 // Each instance's world bounds: its sub-scene's tree bounds, transformed.
 std::vector<Bounds3> instance_world_bounds(const std::vector<SubSceneAccel>& subs,

@@ -15,7 +15,8 @@
 //   parallel                        build subtrees on all cores
 //
 // Nodes use the 8-byte device layout DevKdNode directly: the CPU reference then walks the
-// very bytes the device gets, and flattening copies nothing (DESIGN §3).
+// very bytes the device gets, and flattening copies nothing
+// (docs/architecture.md, "Device records").
 #pragma once
 
 #include <cstdint>
@@ -46,7 +47,7 @@ struct KdBuildStats {
   size_t nodes = 0;
   size_t leaves = 0;
   size_t empty_leaves = 0;
-  size_t references = 0;       // leaf entries (a triangle in k leaves counts k times)
+  size_t references = 0;       // leaf entries (a primitive in k leaves counts k times)
   int depth = 0;               // deepest leaf (root = 0)
   int max_depth = 0;           // the limit it was built under
   double mean_leaf_primitives = 0.0;  // over non-empty leaves
@@ -56,8 +57,8 @@ struct KdBuildStats {
 
 struct KdTree {
   std::vector<DevKdNode> nodes;       // root = 0; below child = this + 1
-  std::vector<zk_u32> leaf_primitives; // leaf entries: triangle ids
-  Bounds3 bounds;                     // of the tree's triangles
+  std::vector<zk_u32> leaf_primitives; // leaf entries: primitive ids
+  Bounds3 bounds;                     // of the tree's primitives
   KdBuildStats stats;
 };
 

@@ -1,11 +1,12 @@
 // SAH kd-tree construction (see kdtree.h for the tunables).
 //
-// Each node holds references: a triangle and its bounds clipped to the node ("perfect
-// splits", Havran 2000 / Wald & Havran 2006). Big nodes choose their split by binned SAH
-// (O(N) per node); nodes under `exact_below` references sweep every exact candidate
-// (event sweep with planar events, O(n log n) for small n). With O(N) work per level and
+// Each node holds references: a primitive (triangle or sphere) and its bounds clipped to the
+// node ("perfect splits", Havran 2000 / Wald & Havran 2006; clip_triangle.cpp). Big nodes
+// choose their split by binned SAH (O(N) per node); nodes under `exact_below` references
+// sweep every exact candidate (event sweep with planar events, O(n log n) for small n). With O(N) work per level and
 // O(log N) levels, the build is O(N log N). Subtrees near the root are built on their own
-// threads and spliced into the depth-first node array.
+// threads and spliced into the depth-first node array. The SAH is in kdtree_sah.h, the
+// statistics' text in kdtree_stats.cpp.
 #include <algorithm>
 #include <chrono>
 #include <climits>
@@ -13,20 +14,30 @@
 #include <cstring>
 #include <future>
 #include <memory>
-#include <sstream>
+#include <string>
 #include <thread>
 
+#include "host/accel/clip_triangle.h"
+#include "host/accel/kd_simd.h"
 #include "host/accel/kdtree.h"
+#include "host/accel/kdtree_sah.h"
 #include "host/core/check.h"
 
 namespace zrak {
 namespace {
 
+using kd::BoxV;
+using kd::F4;
+using kd::I4;
+using kd::SahEval;
+using kd::splat;
+using kd::TriVerts;
+
 // 32 bytes, the box first: the binning loads min.xyz + max.x and min.z + max.xyz as two
 // 4-float vectors without reading past the reference.
 struct Ref {
-  Bounds3 box;  // the triangle's bounds clipped to the current node
-  uint32_t tri;
+  Bounds3 box;    // the primitive's bounds clipped to the current node
+  uint32_t prim;  // triangle id (0 … T-1) or T + sphere index
   uint32_t pad;
 };
 
@@ -36,7 +47,7 @@ struct Split {
   int axis = -1;
   float pos = 0.0f;
   float cost = kInfinity;
-  Side planar_side = Side::kBelow;  // where triangles lying in the split plane go
+  Side planar_side = Side::kBelow;  // where primitives lying in the split plane go
 };
 
 // What one build task produces: a depth-first node array and its leaf lists, plus the
@@ -94,94 +105,6 @@ struct Scratch {
   RefBuffer below[ZK_KD_MAX_DEPTH + 2], above[ZK_KD_MAX_DEPTH + 2];
 };
 
-// Four-float and four-int vectors (GCC and Clang vector extensions): the binning and the
-// binned SAH run lane by lane with exactly the scalar arithmetic.
-typedef float F4 __attribute__((vector_size(16)));
-typedef int32_t I4 __attribute__((vector_size(16)));
-inline F4 splat(float x) { return F4{x, x, x, x}; }
-
-// The surface area of a box with these extents, as Bounds3::surface_area computes it.
-inline float area_of(const float e[3]) { return 2.0f * (e[0] * e[1] + e[1] * e[2] + e[2] * e[0]); }
-
-// SAH costs of the splits of one node: the node's extents and 1 / area computed once, and
-// the children's areas bit for bit as Bounds3::surface_area would give them.
-struct SahEval {
-  float lo[3], hi[3], ext[3];
-  float inv_area, traversal_cost, intersect_cost, empty_bonus;
-
-  SahEval(const Bounds3& box, const KdBuildOptions& opt)
-      : inv_area(1.0f / box.surface_area()),
-        traversal_cost(opt.traversal_cost),
-        intersect_cost(opt.intersect_cost),
-        empty_bonus(opt.empty_bonus) {
-    const Vec3 e = box.extent();
-    for (int a = 0; a < 3; ++a) {
-      lo[a] = box.min[a];
-      hi[a] = box.max[a];
-      ext[a] = e[a];
-    }
-  }
-
-  // SAH cost of a split with nb references below and na above.
-  float operator()(int axis, float pos, size_t nb, size_t na) const {
-    float eb[3] = {ext[0], ext[1], ext[2]}, ea[3] = {ext[0], ext[1], ext[2]};
-    eb[axis] = pos - lo[axis];
-    ea[axis] = hi[axis] - pos;
-    const float area_b = lo[axis] > pos ? 0.0f : area_of(eb);  // an empty child has no area
-    const float area_a = pos > hi[axis] ? 0.0f : area_of(ea);
-    const float pb = area_b * inv_area, pa = area_a * inv_area;
-    const float bonus = (nb == 0 || na == 0) ? empty_bonus : 0.0f;
-    return traversal_cost +
-           intersect_cost * (1.0f - bonus) * (pb * static_cast<float>(nb) + pa * static_cast<float>(na));
-  }
-
-  // (*this)(axis, pos, nb + planar, na) and (*this)(axis, pos, nb, na + planar): the planar
-  // references below, or above. The children's areas are computed once.
-  void planar_pair(int axis, float pos, size_t nb, size_t na, size_t planar, float& below, float& above) const {
-    float eb[3] = {ext[0], ext[1], ext[2]}, ea[3] = {ext[0], ext[1], ext[2]};
-    eb[axis] = pos - lo[axis];
-    ea[axis] = hi[axis] - pos;
-    const float area_b = lo[axis] > pos ? 0.0f : area_of(eb);
-    const float area_a = pos > hi[axis] ? 0.0f : area_of(ea);
-    const float pb = area_b * inv_area, pa = area_a * inv_area;
-    const size_t nb1 = nb + planar, na2 = na + planar;
-    const float bonus1 = (nb1 == 0 || na == 0) ? empty_bonus : 0.0f;
-    const float bonus2 = (nb == 0 || na2 == 0) ? empty_bonus : 0.0f;
-    below = traversal_cost +
-            intersect_cost * (1.0f - bonus1) * (pb * static_cast<float>(nb1) + pa * static_cast<float>(na));
-    above = traversal_cost +
-            intersect_cost * (1.0f - bonus2) * (pb * static_cast<float>(nb) + pa * static_cast<float>(na2));
-  }
-};
-
-// A triangle's vertices, copied out of the mesh once: clipping fetches them with one load.
-struct TriVerts {
-  Vec3 v[3];
-};
-
-// A box as two vectors (x, y, z, 0), with Bounds3's operations lane by lane, bit for bit:
-// glm::min(x, y) is y < x ? y : x and glm::max(x, y) is x < y ? y : x.
-struct BoxV {
-  F4 lo, hi;
-};
-inline BoxV to_v(const Bounds3& b) {
-  return {F4{b.min.x, b.min.y, b.min.z, 0.0f}, F4{b.max.x, b.max.y, b.max.z, 0.0f}};
-}
-inline Bounds3 to_bounds(const BoxV& b) {
-  Bounds3 r;
-  r.min = Vec3(b.lo[0], b.lo[1], b.lo[2]);
-  r.max = Vec3(b.hi[0], b.hi[1], b.hi[2]);
-  return r;
-}
-inline BoxV intersect(const BoxV& a, const BoxV& b) { return {a.lo < b.lo ? b.lo : a.lo, b.hi < a.hi ? b.hi : a.hi}; }
-inline bool is_empty(const BoxV& b) {
-  const I4 m = b.lo > b.hi;
-  return (m[0] | m[1] | m[2]) != 0;
-}
-inline BoxV empty_box() { return {splat(kInfinity), splat(-kInfinity)}; }
-
-void clip_triangle_pair(const TriVerts& t, const BoxV& box1, const BoxV& box2, BoxV& r1, BoxV& r2);
-
 class Builder {
  public:
   Builder(const Mesh& mesh, const TriVerts* tris, const std::vector<Sphere3>& spheres, const KdBuildOptions& options,
@@ -234,8 +157,8 @@ class Builder {
       } else {
         Bounds3 bb, ab;
         clip_reference(r, below_box, above_box, bb, ab);
-        if (!bb.empty()) below[nb++] = {bb, r.tri, 0};
-        if (!ab.empty()) above[na++] = {ab, r.tri, 0};
+        if (!bb.empty()) below[nb++] = {bb, r.prim, 0};
+        if (!ab.empty()) above[na++] = {ab, r.prim, 0};
       }
     }
 
@@ -326,19 +249,17 @@ class Builder {
         ++ends[a][e];
       }
     }
-    if (n > size_t(INT_MAX)) return find_binned_scalar(box, n, nbins, starts, ends);
 
-    // The SAH of the planes four at a time, each lane computed as SahEval would.
+    // The SAH of the planes four at a time, a plane per lane. The counts fit the int lanes:
+    // build_kdtree refuses more than INT_MAX references, and a node holds at most as many
+    // references as its parent (clipping adds references to the tree, never to a node).
     constexpr int kMaxPlanes = (kMaxBins + 3) / 4 * 4;
-    const float inv_area = 1.0f / box.surface_area();
-    const Vec3 ext = box.extent();
-    const F4 ic = splat(opt_.intersect_cost), tc = splat(opt_.traversal_cost), one = splat(1.0f);
-    const F4 bonus_v = splat(opt_.empty_bonus), inv_v = splat(inv_area), two = splat(2.0f);
+    const SahEval sah(box, opt_);
     const F4 fbins = splat(static_cast<float>(nbins));
     const int planes = nbins - 1;
     Split best;
     for (int axis = 0; axis < 3; ++axis) {
-      const float lo = box.min[axis], hi = box.max[axis], extent = hi - lo;
+      const float lo = box.min[axis], extent = box.max[axis] - lo;
       if (!(extent > 0.0f)) continue;
       // Plane i lies between bins i-1 and i: a reference whose start bin is below i has
       // a part below the plane; one whose end bin is at or above i, a part above.
@@ -352,54 +273,24 @@ class Builder {
         nas[i - 1] = na;
       }
       for (int i = planes; i % 4 != 0; ++i) nbs[i] = nas[i] = 0;
-      const F4 lo_v = splat(lo), hi_v = splat(hi), extent_v = splat(extent);
-      const F4 e[3] = {splat(ext.x), splat(ext.y), splat(ext.z)};
+      const F4 lo_v = splat(lo), extent_v = splat(extent);
       for (int i = 0; i < planes; i += 4) {
         const F4 fi = {static_cast<float>(i + 1), static_cast<float>(i + 2), static_cast<float>(i + 3),
                        static_cast<float>(i + 4)};
         const F4 pos = lo_v + extent_v * fi / fbins;
-        F4 eb[3] = {e[0], e[1], e[2]}, ea[3] = {e[0], e[1], e[2]};
-        eb[axis] = pos - lo_v;
-        ea[axis] = hi_v - pos;
-        F4 area_b = two * (eb[0] * eb[1] + eb[1] * eb[2] + eb[2] * eb[0]);
-        F4 area_a = two * (ea[0] * ea[1] + ea[1] * ea[2] + ea[2] * ea[0]);
-        area_b = lo_v > pos ? zero : area_b;  // an empty child has no area
-        area_a = pos > hi_v ? zero : area_a;
-        const F4 pb = area_b * inv_v, pa = area_a * inv_v;
+        F4 pb, pa;
+        sah.child_probabilities(axis, pos, pb, pa);
         I4 nbi, nai;
         std::memcpy(&nbi, nbs + i, sizeof nbi);
         std::memcpy(&nai, nas + i, sizeof nai);
         const I4 zi = {0, 0, 0, 0};
-        const F4 bonus = (nbi == zi) | (nai == zi) ? bonus_v : zero;
         const F4 fnb = __builtin_convertvector(nbi, F4), fna = __builtin_convertvector(nai, F4);
-        const F4 cost = tc + ic * (one - bonus) * (pb * fnb + pa * fna);
+        const F4 cost = sah.cost(pb, pa, fnb, fna, (nbi == zi) | (nai == zi));
         std::memcpy(costs + i, &cost, sizeof cost);
         std::memcpy(poss + i, &pos, sizeof pos);
       }
       for (int i = 0; i < planes; ++i)
         if (costs[i] < best.cost) best = {axis, poss[i], costs[i], Side::kBelow};
-    }
-    return best;
-  }
-
-  // The plane choice of find_binned, one plane at a time with size_t counts (for counts
-  // beyond the 32-bit lanes).
-  template <size_t kMaxBins>
-  Split find_binned_scalar(const Bounds3& box, size_t n, int nbins, const uint32_t (&starts)[3][kMaxBins],
-                           const uint32_t (&ends)[3][kMaxBins]) const {
-    const SahEval sah(box, opt_);
-    Split best;
-    for (int axis = 0; axis < 3; ++axis) {
-      const float lo = box.min[axis], extent = box.max[axis] - lo;
-      if (!(extent > 0.0f)) continue;
-      size_t nb = 0, na = n;
-      for (int i = 1; i < nbins; ++i) {
-        nb += starts[axis][i - 1];
-        na -= ends[axis][i - 1];
-        const float pos = lo + extent * static_cast<float>(i) / static_cast<float>(nbins);
-        const float cost = sah(axis, pos, nb, na);
-        if (cost < best.cost) best = {axis, pos, cost, Side::kBelow};
-      }
     }
     return best;
   }
@@ -483,9 +374,9 @@ class Builder {
 
   void make_leaf(Output& out, const Bounds3& box, const Ref* refs, size_t n, int depth) const {
     if (n >= (size_t(1) << 30))
-      throw Error("a kd-tree leaf of " + std::to_string(n) + " triangles: more than a node can count (2^30)");
+      throw Error("a kd-tree leaf of " + std::to_string(n) + " primitives: more than a node can count (2^30)");
     out.nodes.push_back(zk_make_leaf(static_cast<zk_u32>(out.leaf_primitives.size()), static_cast<zk_u32>(n)));
-    for (size_t i = 0; i < n; ++i) out.leaf_primitives.push_back(refs[i].tri);
+    for (size_t i = 0; i < n; ++i) out.leaf_primitives.push_back(refs[i].prim);
     ++out.leaves;
     if (n == 0) ++out.empty_leaves;
     out.depth = std::max(out.depth, depth);
@@ -493,26 +384,27 @@ class Builder {
   }
 
   // A straddling reference's bounds in both children: a triangle clipped exactly (perfect
-  // splits); a sphere's box cut to the child, or nothing when the sphere does not reach into it.
+  // splits, clip_triangle.h); a sphere's box cut to the child, or nothing when the sphere
+  // does not reach into it.
   //
   // Clipping rounds: a triangle that touches a child within rounding error of its faces
   // might be clipped away although a ray could still meet it there. Clipping to the box
   // grown by a few ulps of the scene keeps such slivers (a few more references, no misses);
   // the result is then cut to the child's part of the reference's box.
   void clip_reference(const Ref& r, const Bounds3& below, const Bounds3& above, Bounds3& bb, Bounds3& ab) const {
-    if (r.tri < mesh_.triangle_count()) {
-      const BoxV rb = to_v(r.box);
-      const BoxV below_box = intersect(rb, to_v(below)), above_box = intersect(rb, to_v(above));
+    if (r.prim < mesh_.triangle_count()) {
+      const BoxV rb = kd::to_v(r.box);
+      const BoxV below_box = kd::intersect(rb, kd::to_v(below)), above_box = kd::intersect(rb, kd::to_v(above));
       const F4 margin = splat(clip_margin_);
       BoxV bv, av;
-      clip_triangle_pair(tris_[r.tri], {below_box.lo - margin, below_box.hi + margin},
+      kd::clip_triangle_pair(tris_[r.prim], {below_box.lo - margin, below_box.hi + margin},
                          {above_box.lo - margin, above_box.hi + margin}, bv, av);
-      bb = to_bounds(is_empty(bv) ? bv : intersect(bv, below_box));
-      ab = to_bounds(is_empty(av) ? av : intersect(av, above_box));
+      bb = kd::to_bounds(kd::is_empty(bv) ? bv : kd::intersect(bv, below_box));
+      ab = kd::to_bounds(kd::is_empty(av) ? av : kd::intersect(av, above_box));
       return;
     }
     const Bounds3 below_box = intersect(r.box, below), above_box = intersect(r.box, above);
-    const Sphere3& s = spheres_[r.tri - mesh_.triangle_count()];
+    const Sphere3& s = spheres_[r.prim - mesh_.triangle_count()];
     const float reach = s.radius + clip_margin_;
     const Vec3 nb = glm::clamp(s.center, below.min, below.max), na = glm::clamp(s.center, above.min, above.max);
     bb = glm::dot(nb - s.center, nb - s.center) <= reach * reach ? below_box : Bounds3{};
@@ -528,149 +420,7 @@ class Builder {
   const float clip_margin_;
 };
 
-// --- Clipping ------------------------------------------------------------------------------
-// A triangle clipped by 6 planes has at most 9 vertices. The arithmetic is Sutherland–Hodgman's
-// with each intersection computed from the edge's first vertex, x = p + (q - p) · dp / (dp - dq),
-// and its coordinate on the plane's axis set to the plane exactly, whatever the rounding.
-struct Poly {
-  F4 v[16];  // x, y, z, 0
-};
-
-// The clip planes of a box, in the order they are applied: min x, max x, min y, … max z.
-struct Planes {
-  float pos[6];
-  bool cuts[6];  // whether the triangle reaches beyond the plane (else it cuts nothing)
-  Planes(const BoxV& box, const BoxV& whole) {
-    const I4 below = whole.lo < box.lo, above = whole.hi > box.hi;
-    for (int a = 0; a < 3; ++a) {
-      pos[2 * a] = box.lo[a];
-      pos[2 * a + 1] = box.hi[a];
-      cuts[2 * a] = below[a] != 0;
-      cuts[2 * a + 1] = above[a] != 0;
-    }
-  }
-};
-
-// Clips the polygon `in` to the half-space (keep_below ? x[axis] <= pos : x[axis] >= pos).
-template <int axis, bool keep_below>
-int clip_polygon(const Poly& in, int n, Poly& out, float pos) {
-  float d[16];
-  bool all_in = true;
-  for (int i = 0; i < n; ++i) {
-    d[i] = keep_below ? pos - in.v[i][axis] : in.v[i][axis] - pos;
-    all_in &= d[i] >= 0.0f;
-  }
-  if (all_in) return -1;  // the polygon lies inside: it would come out as it went in
-  int m = 0;
-  for (int i = 0; i < n; ++i) {
-    const int j = i + 1 == n ? 0 : i + 1;
-    const float dp = d[i], dq = d[j];
-    const F4 p = in.v[i];
-    if (dp >= 0.0f) out.v[m++] = p;
-    if ((dp > 0.0f && dq < 0.0f) || (dp < 0.0f && dq > 0.0f)) {
-      F4 x = p + (in.v[j] - p) * splat(dp / (dp - dq));
-      x[axis] = pos;  // exactly on the plane
-      out.v[m++] = x;
-    }
-  }
-  return m;
-}
-
-// Returns -1 when the polygon lies inside the plane (then `out` is not written).
-int clip_plane(int k, const Poly& in, int n, Poly& out, float pos) {
-  switch (k) {
-    case 0: return clip_polygon<0, false>(in, n, out, pos);
-    case 1: return clip_polygon<0, true>(in, n, out, pos);
-    case 2: return clip_polygon<1, false>(in, n, out, pos);
-    case 3: return clip_polygon<1, true>(in, n, out, pos);
-    case 4: return clip_polygon<2, false>(in, n, out, pos);
-    default: return clip_polygon<2, true>(in, n, out, pos);
-  }
-}
-
-// Applies planes k_begin … 5 to the polygon in *cur (n vertices), ping-ponging with *next;
-// returns the vertex count, *cur pointing at the result.
-int clip_planes(const Planes& planes, int k_begin, Poly*& cur, Poly*& next, int n) {
-  for (int k = k_begin; k < 6 && n > 0; ++k)
-    if (planes.cuts[k]) {
-      const int m = clip_plane(k, *cur, n, *next, planes.pos[k]);
-      if (m < 0) continue;
-      n = m;
-      std::swap(cur, next);
-    }
-  return n;
-}
-
-// The polygon's bounds (Bounds3::extend vertex by vertex) cut to `box`; empty without vertices.
-BoxV bounds_of(const Poly& poly, int n, const BoxV& box) {
-  if (n <= 0) return empty_box();
-  BoxV r = empty_box();
-  for (int i = 0; i < n; ++i) {
-    const F4 v = poly.v[i];
-    r.lo = v < r.lo ? v : r.lo;
-    r.hi = r.hi < v ? v : r.hi;
-  }
-  return intersect(r, box);
-}
-
-// The triangle as a polygon, and its bounds (Bounds3::extend by a, b, c).
-BoxV start_poly(Poly& p, const Vec3& a, const Vec3& b, const Vec3& c) {
-  p.v[0] = F4{a.x, a.y, a.z, 0.0f};
-  p.v[1] = F4{b.x, b.y, b.z, 0.0f};
-  p.v[2] = F4{c.x, c.y, c.z, 0.0f};
-  BoxV whole = empty_box();
-  for (int i = 0; i < 3; ++i) {
-    whole.lo = p.v[i] < whole.lo ? p.v[i] : whole.lo;
-    whole.hi = whole.hi < p.v[i] ? p.v[i] : whole.hi;
-  }
-  return whole;
-}
-
-bool same_bits(float x, float y) {
-  uint32_t a, b;
-  std::memcpy(&a, &x, 4);
-  std::memcpy(&b, &y, 4);
-  return a == b;
-}
-
-// clip_triangle_bounds(t, box1) and (t, box2) at once, as BoxV: the planes the two boxes share
-// before the first that differs are applied once (the children of a split share all
-// planes of the axes before the split axis).
-void clip_triangle_pair(const TriVerts& t, const BoxV& box1, const BoxV& box2, BoxV& r1, BoxV& r2) {
-  Poly buf0, buf1, buf2, buf3;
-  const BoxV whole = start_poly(buf0, t.v[0], t.v[1], t.v[2]);
-  const Planes p1(box1, whole), p2(box2, whole);
-  int shared = 0;
-  while (shared < 6 && same_bits(p1.pos[shared], p2.pos[shared])) ++shared;
-  Poly *cur = &buf0, *next = &buf1;
-  int n = 3;
-  for (int k = 0; k < shared && n > 0; ++k)
-    if (p1.cuts[k]) {
-      const int m = clip_plane(k, *cur, n, *next, p1.pos[k]);
-      if (m < 0) continue;
-      n = m;
-      std::swap(cur, next);
-    }
-  // The second box goes on from a copy of the shared part.
-  Poly *cur2 = &buf2, *next2 = &buf3;
-  for (int i = 0; i < n; ++i) cur2->v[i] = cur->v[i];
-  const int n1 = clip_planes(p1, shared, cur, next, n);
-  const int n2 = clip_planes(p2, shared, cur2, next2, n);
-  r1 = bounds_of(*cur, n1, box1);
-  r2 = bounds_of(*cur2, n2, box2);
-}
-
 }  // namespace
-
-Bounds3 clip_triangle_bounds(const Vec3& a, const Vec3& b, const Vec3& c, const Bounds3& box) {
-  // Planes the whole triangle lies inside of cut nothing (nor from any part of it): skipped.
-  Poly buf0, buf1;
-  const BoxV box_v = to_v(box);
-  const Planes planes(box_v, start_poly(buf0, a, b, c));
-  Poly *cur = &buf0, *next = &buf1;
-  const int n = clip_planes(planes, 0, cur, next, 3);
-  return n > 0 ? to_bounds(bounds_of(*cur, n, box_v)) : Bounds3{};
-}
 
 KdTree build_kdtree(const Mesh& mesh, const KdBuildOptions& options) {
   static const std::vector<Sphere3> kNoSpheres;
@@ -680,8 +430,15 @@ KdTree build_kdtree(const Mesh& mesh, const KdBuildOptions& options) {
 KdTree build_kdtree(const Mesh& mesh, const std::vector<Sphere3>& spheres, const KdBuildOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   KdTree tree;
-  if (mesh.triangle_count() + spheres.size() >= size_t(ZK_MISS))
-    throw Error("too many primitives for 32-bit ids: " + std::to_string(mesh.triangle_count() + spheres.size()));
+  // One reference per primitive at the root, and no node holds more references than its
+  // parent: clipping sends a straddling reference to both children, so it adds references
+  // to the tree but each child gets at most one of each of its parent's. At most INT_MAX
+  // primitives thus keep every node's counts within the 32-bit int lanes of the binned SAH
+  // (find_binned), and the ids below ZK_MISS.
+  static_assert(size_t(INT_MAX) < size_t(ZK_MISS), "primitive ids must stay below ZK_MISS");
+  if (mesh.triangle_count() + spheres.size() > size_t(INT_MAX))
+    throw Error("too many primitives for a kd-tree: " + std::to_string(mesh.triangle_count() + spheres.size()) +
+                " (at most 2^31 - 1, the binned SAH counts references in 32-bit ints)");
 
   // References for every primitive that can be hit: triangles (ids 0 … T-1), spheres (T …).
   std::vector<Ref> refs;
@@ -732,7 +489,7 @@ KdTree build_kdtree(const Mesh& mesh, const std::vector<Sphere3>& spheres, const
   ZK_ASSERT(out.depth <= ZK_KD_MAX_DEPTH, "kd-tree deeper than the device traversal stack");
   // The 8-byte node keeps child indices and leaf counts in 30 bits, leaf offsets in 32.
   if (out.nodes.size() >= (size_t(1) << 30) || out.leaf_primitives.size() >= (size_t(1) << 32))
-    throw Error("the kd-tree over " + std::to_string(n) + " triangles would have " + std::to_string(out.nodes.size()) +
+    throw Error("the kd-tree over " + std::to_string(n) + " primitives would have " + std::to_string(out.nodes.size()) +
                 " nodes and " + std::to_string(out.leaf_primitives.size()) +
                 " leaf entries: more than its 8-byte nodes can index (2^30 nodes, 2^32 entries)");
 
@@ -752,17 +509,6 @@ KdTree build_kdtree(const Mesh& mesh, const std::vector<Sphere3>& spheres, const
   s.sah_cost = root_area > 0.0 ? out.sah_area_cost / root_area : 0.0;
   s.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return tree;
-}
-
-std::string format_stats(const KdBuildStats& s) {
-  std::ostringstream o;
-  o.setf(std::ios::fixed);
-  o.precision(2);
-  o << s.primitives << " primitives, " << s.nodes << " nodes, " << s.leaves << " leaves (" << s.empty_leaves
-    << " empty), depth " << s.depth << "/" << s.max_depth << ", " << s.mean_leaf_primitives
-    << " primitives per leaf, " << s.references << " references, SAH cost " << s.sah_cost << ", built in "
-    << s.build_ms << " ms";
-  return o.str();
 }
 
 }  // namespace zrak

@@ -66,7 +66,7 @@ DevHit traverse(const KdTree& tree, const DevPrimitive* tris, const DevRay& ray)
       }
       continue;
     }
-    // Leaf: test its triangles against the whole ray interval, keep the closest.
+    // Leaf: test its primitives against the whole ray interval, keep the closest.
     const zk_u32 count = zk_node_prim_count(node), offset = zk_node_prim_offset(node);
     for (zk_u32 i = 0; i < count; ++i) {
       const zk_u32 id = tree.leaf_primitives[offset + i];

@@ -41,4 +41,13 @@ bool intersect_sphere_primitive(const DevPrimitive& s, const Vec3& org, const Ve
   return true;
 }
 
+std::vector<DevPrimitive> flatten_primitives(const Mesh& mesh, const std::vector<Sphere3>& spheres) {
+  std::vector<DevPrimitive> out;
+  out.reserve(mesh.triangle_count() + spheres.size());
+  for (size_t i = 0; i < mesh.triangle_count(); ++i)
+    out.push_back(make_tri_accel(mesh.vertex(i, 0), mesh.vertex(i, 1), mesh.vertex(i, 2)));
+  for (const Sphere3& s : spheres) out.push_back(make_sphere_primitive(s));
+  return out;
+}
+
 }  // namespace zrak

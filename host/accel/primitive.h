@@ -3,18 +3,21 @@
 // device versions (kernels/lib/intersect_*.cl) follow operation for operation.
 #pragma once
 
+#include <vector>
+
 #include "host/accel/triangle_wald.h"
 #include "host/core/math.h"
+#include "host/scene/mesh.h"
 #include "kernels/shared/zrak_shared.h"
 
 namespace zrak {
 
-struct Sphere3 {
-  Vec3 center{0.0f};
-  float radius = 1.0f;
-};
-
 DevPrimitive make_sphere_primitive(const Sphere3& sphere);
+
+// The record of every primitive, indexed by id: the mesh's triangles (Wald's records;
+// degenerate ones never hit), then the spheres. The kd-tree's host traversal and the
+// device (in leaf order, flatten_leaf_primitives) read these records.
+std::vector<DevPrimitive> flatten_primitives(const Mesh& mesh, const std::vector<Sphere3>& spheres = {});
 
 // The nearer of the ray's two crossings with the sphere's surface that lies in [tmin, tmax]
 // (from inside, the far one). Robust form of Haines et al., "Precision Improvements for

@@ -1,5 +1,6 @@
 // Hierarchical (skeletal) animation on the host: keyframed clips, a skeleton of nodes, and a
-// character that plays its clips in time (DESIGN §1, "animate"). Loaders: character_import.h.
+// character that plays its clips in time (docs/architecture.md, "Moving content"). Loaders:
+// character_import.h.
 //
 // How to use:
 //   Character c = load_character("scenes/characters/RobotExpressive.glb", scene, &parts);

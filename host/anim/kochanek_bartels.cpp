@@ -42,7 +42,7 @@ DVec3 hermite(const DVec3& p0, const DVec3& m0, const DVec3& p1, const DVec3& m1
          (u3 - u2) * m1;
 }
 
-// --- Quaternion helpers, as BART's reference defines them (format doc §5.3) ------------------
+// --- Quaternion helpers, as BART's reference defines them (docs/bart-format.md) -------------
 
 DVec3 vec(const glm::dquat& q) { return DVec3(q.x, q.y, q.z); }
 

@@ -1,5 +1,5 @@
 // Kochanek–Bartels (TCB) splines exactly as BART's reference animation code evaluates them
-// (shared/assets/BART-AFF-FORMAT.md §5.2–5.3): a vec3 spline for translation and scale, and a
+// (docs/bart-format.md, "Animation"): a vec3 spline for translation and scale, and a
 // quaternion spline (squad) for rotations given as axis + angle.
 //
 //   KbSpline path({{0, p0, 0, 0, 0}, {1, p1, 0, 0, 0}, {2, p2, 0, 0, 0}, {3, p3, 0, 0, 0}});
@@ -61,7 +61,7 @@ struct KbRotationKey {
   double tension = 0.0, continuity = 0.0, bias = 0.0;
 };
 
-// A rotation curve. Choice (BART's reference, the format doc's §5.3): keys become quaternions
+// A rotation curve. Choice (BART's reference; docs/bart-format.md): keys become quaternions
 // (cos θ/2, sin θ/2 · axis) with the axis NOT normalised, consecutive keys are brought into one
 // hemisphere (a flipped key is written back, normalised, before the next segment is set up),
 // the TCB tangents are taken in the quaternion logarithm space, and each segment is evaluated

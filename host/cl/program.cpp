@@ -13,6 +13,7 @@
 
 #include "host/cl/kernel_source.h"
 #include "host/core/log.h"
+#include "host/core/timing.h"
 
 namespace zrak {
 namespace fs = std::filesystem;
@@ -47,10 +48,6 @@ struct Key {
     return buf;
   }
 };
-
-double ms_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
 
 std::string build_log(cl_program program, cl_device_id device) {
   size_t n = 0;

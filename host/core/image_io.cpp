@@ -32,15 +32,6 @@ bool is_float_format(const std::string& ext) { return ext == ".exr" || ext == ".
 float linear_to_srgb(float c) {
   return c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
 }
-float srgb_to_linear(float c) {
-  return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
-}
-
-uint8_t encode_srgb8(float linear) {
-  // NaN compares false, so it lands on 0 instead of reaching lround (undefined there).
-  const float c = linear > 0.0f ? std::min(linear, 1.0f) : 0.0f;
-  return static_cast<uint8_t>(std::lround(255.0f * linear_to_srgb(c)));
-}
 
 // OIIO keeps its message per object, with a global fallback for failures before one exists.
 std::string oiio_error(const std::string& own) {
@@ -50,6 +41,16 @@ std::string oiio_error(const std::string& own) {
 }
 
 }  // namespace
+
+float srgb_to_linear(float c) {
+  return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
+}
+
+uint8_t encode_srgb8(float linear) {
+  // NaN compares false, so it lands on 0 instead of reaching lround (undefined there).
+  const float c = linear > 0.0f ? std::min(linear, 1.0f) : 0.0f;
+  return static_cast<uint8_t>(std::lround(255.0f * linear_to_srgb(c)));
+}
 
 void write_image(const std::string& path, int width, int height, const std::vector<float>& rgb) {
   if (width <= 0 || height <= 0)

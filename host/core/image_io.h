@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -20,5 +21,12 @@ std::vector<float> read_image(const std::string& path, int& width, int& height);
 // `name` labels its errors, `format_hint` is its extension when known ("png", "jpg").
 std::vector<float> read_image_from_memory(const std::string& name, const void* data, size_t size,
                                           const std::string& format_hint, int& width, int& height);
+
+// The exact piecewise sRGB curve (IEC 61966-2-1) that write_image and read_image use, for
+// callers that encode or decode pixels themselves (the demos' window texture and screenshots).
+// Linear → 8-bit sRGB: clamped to 0 … 1 (NaN → 0), rounded to the nearest step.
+uint8_t encode_srgb8(float linear);
+// An sRGB-encoded value in 0 … 1 → linear.
+float srgb_to_linear(float srgb);
 
 }  // namespace zrak

@@ -54,4 +54,20 @@ inline bool is_finite(const Vec3& v) {
   return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
 
+// The box around `b`'s eight corners transformed by `m` (empty stays empty), widened by a
+// few ulps: the corners were rounded to float, and the box must still hold every point a
+// transformed ray can reach inside `b`.
+inline Bounds3 transform_bounds(const Bounds3& b, const Mat4& m) {
+  Bounds3 out;
+  if (b.empty()) return out;
+  for (int c = 0; c < 8; ++c) {
+    const Vec3 corner(c & 1 ? b.max.x : b.min.x, c & 2 ? b.max.y : b.min.y, c & 4 ? b.max.z : b.min.z);
+    out.extend(Vec3(m * Vec4(corner, 1.0f)));
+  }
+  const Vec3 pad = 1e-6f * (glm::abs(out.min) + glm::abs(out.max)) + Vec3(1e-30f);
+  out.min -= pad;
+  out.max += pad;
+  return out;
+}
+
 }  // namespace zrak

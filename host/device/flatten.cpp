@@ -3,18 +3,10 @@
 #include "host/accel/primitive.h"
 #include "host/core/check.h"
 
+#include <algorithm>
 #include <limits>
 
 namespace zrak {
-
-std::vector<DevPrimitive> flatten_primitives(const Mesh& mesh, const std::vector<Sphere3>& spheres) {
-  std::vector<DevPrimitive> out;
-  out.reserve(mesh.triangle_count() + spheres.size());
-  for (size_t i = 0; i < mesh.triangle_count(); ++i)
-    out.push_back(make_tri_accel(mesh.vertex(i, 0), mesh.vertex(i, 1), mesh.vertex(i, 2)));
-  for (const Sphere3& s : spheres) out.push_back(make_sphere_primitive(s));
-  return out;
-}
 
 std::vector<DevPrimitive> flatten_leaf_primitives(const std::vector<DevPrimitive>& by_id, const KdTree& tree) {
   std::vector<DevPrimitive> out(tree.leaf_primitives.size());
@@ -126,6 +118,49 @@ DevKdInfo flatten_kd_info(const KdTree& tree) {
   info.bounds_min = {tree.bounds.min.x, tree.bounds.min.y, tree.bounds.min.z, 0.0f};
   info.bounds_max = {tree.bounds.max.x, tree.bounds.max.y, tree.bounds.max.z, 0.0f};
   return info;
+}
+
+namespace {
+zk_f4 f4(const Vec3& v, float w = 0.0f) { return {v.x, v.y, v.z, w}; }
+}  // namespace
+
+std::vector<DevLight> flatten_lights(const std::vector<Light>& lights, const std::string& source) {
+  std::vector<DevLight> out;
+  for (const Light& l : lights) {
+    DevLight d{};
+    d.color = f4(l.color, ZK_AS_FLOAT(static_cast<zk_u32>(std::max(0, l.samples))));
+    d.edge_u = f4(l.edge_u);
+    d.edge_v = f4(l.edge_v);
+    switch (l.type) {
+      case LightType::kPoint: d.position = f4(l.position, ZK_AS_FLOAT(ZK_LIGHT_POINT)); break;
+      case LightType::kRectangle: d.position = f4(l.position, ZK_AS_FLOAT(ZK_LIGHT_RECTANGLE)); break;
+      case LightType::kSphere:
+        d.position = f4(l.position, ZK_AS_FLOAT(ZK_LIGHT_SPHERE));
+        d.edge_u = f4(Vec3(0.0f), l.radius);
+        break;
+      case LightType::kDisk:
+        if (!(glm::length(l.normal) > 0.0f)) throw InputError(source, "light '" + l.name + "': a disk needs a normal");
+        d.position = f4(l.position, ZK_AS_FLOAT(ZK_LIGHT_DISK));
+        d.edge_u = f4(glm::normalize(l.normal), l.radius);
+        break;
+    }
+    out.push_back(d);
+  }
+  return out;
+}
+
+DevShading flatten_shading(const std::vector<SceneGeometry>& geometry) {
+  DevShading out;
+  for (const SceneGeometry& g : geometry) {
+    const uint32_t base = static_cast<uint32_t>(out.positions.size());
+    for (const Vec3& v : g.mesh.positions) out.positions.push_back(f4(v));
+    for (const Vec3& v : g.mesh.normals) out.normals.push_back(f4(v));
+    for (size_t i = 0; i < g.mesh.positions.size(); ++i) out.uvs.push_back(g.mesh.uvs.empty() ? Vec2(0.0f) : g.mesh.uvs[i]);
+    for (const glm::uvec3& t : g.mesh.triangles) out.triangles.emplace_back(t + glm::uvec3(base), 0u);
+    for (const Sphere3& sp : g.spheres) out.spheres.push_back(f4(sp.center, sp.radius));
+    out.prim_material.insert(out.prim_material.end(), g.material.begin(), g.material.end());
+  }
+  return out;
 }
 
 }  // namespace zrak

@@ -1,5 +1,7 @@
-// Scene + trees → the Dev* arrays the device reads. The only host code besides kernels/
-// that knows the device layout (DESIGN §2).
+// Scene + trees → the Dev* arrays the device reads: every record the kernels get is made
+// here, except the acceleration structures' own nodes and primitive records, which accel/
+// builds in the device layout directly so that its host traversal walks the very bytes
+// the device gets (docs/architecture.md, "Device records").
 #pragma once
 
 #include <vector>
@@ -8,13 +10,10 @@
 #include "host/accel/kdtree.h"
 #include "host/scene/mesh.h"
 #include "host/scene/scene.h"
+#include "host/scene/scene_geometry.h"
 #include "kernels/shared/zrak_shared.h"
 
 namespace zrak {
-
-// The record of every primitive, indexed by id: the mesh's triangles (Wald's records;
-// degenerate ones never hit), then the spheres.
-std::vector<DevPrimitive> flatten_primitives(const Mesh& mesh, const std::vector<Sphere3>& spheres = {});
 
 // What the device reads: one record per leaf entry, in the tree's leaf order, each with its
 // triangle id in b.w. A leaf's triangles then lie side by side, one load each, no index list.
@@ -51,5 +50,21 @@ DevTextureSet flatten_textures(const std::vector<Texture>& textures);
 
 // One DevMaterial per material, same order; texture indices as in Scene::textures.
 std::vector<DevMaterial> flatten_materials(const std::vector<Material>& materials);
+
+// One DevLight per light, same order. Throws InputError naming `source` (the scene's file)
+// for a disk light without a normal.
+std::vector<DevLight> flatten_lights(const std::vector<Light>& lights, const std::string& source);
+
+// What shade_surface reads about a hit primitive: every geometry's (the static geometry's,
+// then each sub-scene's, as flatten_sub_scenes numbers them) vertices, triangles (their
+// vertex indices rebased into the one vertex array), spheres and materials, concatenated.
+struct DevShading {
+  std::vector<zk_f4> positions, normals;  // per vertex, w = 0
+  std::vector<Vec2> uvs;                  // per vertex, (0, 0) where a mesh has none
+  std::vector<glm::uvec4> triangles;      // vertex indices, w = 0
+  std::vector<zk_f4> spheres;             // centre, w = radius
+  std::vector<zk_u32> prim_material;      // per primitive: index into the materials
+};
+DevShading flatten_shading(const std::vector<SceneGeometry>& geometry);
 
 }  // namespace zrak

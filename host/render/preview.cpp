@@ -5,7 +5,7 @@
 #include "host/accel/triangle_wald.h"
 #include "host/core/check.h"
 #include "host/device/flatten.h"
-#include "host/render/ray_sets.h"
+#include "host/accel/ray_sets.h"
 #include "host/render/ray_tracer.h"
 #include "host/scene/material.h"
 #include "host/scene/scene_geometry.h"

@@ -1,6 +1,7 @@
-// The preview render zrak has until the Whitted renderer (issue #3): primary rays only, each
-// visible surface shaded by its material's colour (textured) times |N·V|, misses by the
-// background. `zrak render` uses it; tests check it against hand-computed pixels.
+// The preview render (`zrak render --preview`): primary rays only, each visible surface
+// shaded by its material's colour (textured) times |N·V|, misses by the background; a quick
+// look at a model's geometry and textures without lights. Tests check it against
+// hand-computed pixels.
 #pragma once
 
 #include <vector>

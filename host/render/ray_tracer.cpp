@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "host/device/flatten.h"
+#include "host/core/timing.h"
 
 namespace zrak {
 
@@ -18,10 +19,6 @@ SubSceneAccel one_sub_scene(const std::vector<DevPrimitive>& primitives, const K
   // flatten_primitives puts the triangles first, then the spheres.
   for (const DevPrimitive& p : primitives) a.triangle_count += ZK_AS_U32(p.n.w) != ZK_PRIM_SPHERE ? 1 : 0;
   return a;
-}
-
-double ms_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
 }  // namespace

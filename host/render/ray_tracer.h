@@ -6,9 +6,9 @@
 //   std::vector<DevHit> hits = tracer.closest(rays);       // t, id (ZK_MISS), u, v
 //   std::vector<zk_u32> blocked = tracer.occluded(rays);   // 1 = something in [tmin, tmax]
 //
-// Moving content (DESIGN §1): sub-scenes with their own trees, placed by instances whose
-// transforms change every frame; a hit's id is then its instance's id_base + the
-// primitive's id in its sub-scene (instance_id_base()).
+// Moving content (docs/architecture.md, "Moving content"): sub-scenes with their own trees,
+// placed by instances whose transforms change every frame; a hit's id is then its instance's
+// id_base + the primitive's id in its sub-scene (instance_id_base()).
 //
 //   RayTracer tracer(cl, {build_sub_scene_accel(car), build_sub_scene_accel(wheel)});
 //   tracer.set_instances({{0, body}, {1, wheel_fl}, {1, wheel_fr}, …});  // every frame

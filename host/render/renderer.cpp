@@ -6,7 +6,7 @@
 
 #include "host/core/check.h"
 #include "host/device/flatten.h"
-#include "host/render/ray_sets.h"
+#include "host/accel/ray_sets.h"
 
 namespace zrak {
 namespace {
@@ -15,31 +15,6 @@ namespace {
 constexpr size_t kMaxBatchRays = size_t(1) << 18;  // a 1024² frame in 4 batches: a moving progress bar
 
 zk_f4 f4(const Vec3& v, float w = 0.0f) { return {v.x, v.y, v.z, w}; }
-
-std::vector<DevLight> flatten_lights(const std::vector<Light>& lights, const std::string& source) {
-  std::vector<DevLight> out;
-  for (const Light& l : lights) {
-    DevLight d{};
-    d.color = f4(l.color, ZK_AS_FLOAT(static_cast<zk_u32>(std::max(0, l.samples))));
-    d.edge_u = f4(l.edge_u);
-    d.edge_v = f4(l.edge_v);
-    switch (l.type) {
-      case LightType::kPoint: d.position = f4(l.position, ZK_AS_FLOAT(ZK_LIGHT_POINT)); break;
-      case LightType::kRectangle: d.position = f4(l.position, ZK_AS_FLOAT(ZK_LIGHT_RECTANGLE)); break;
-      case LightType::kSphere:
-        d.position = f4(l.position, ZK_AS_FLOAT(ZK_LIGHT_SPHERE));
-        d.edge_u = f4(Vec3(0.0f), l.radius);
-        break;
-      case LightType::kDisk:
-        if (!(glm::length(l.normal) > 0.0f)) throw InputError(source, "light '" + l.name + "': a disk needs a normal");
-        d.position = f4(l.position, ZK_AS_FLOAT(ZK_LIGHT_DISK));
-        d.edge_u = f4(glm::normalize(l.normal), l.radius);
-        break;
-    }
-    out.push_back(d);
-  }
-  return out;
-}
 
 // Pixel indices in tile order: tiles row by row, pixels row by row inside a tile.
 std::vector<zk_u32> tile_order(int width, int height, int tile) {
@@ -88,7 +63,7 @@ const char* stage_name(Stage s) {
 
 Renderer::Renderer(ClContext& cl, const Scene& scene, int packet_width) try
     : cl_(cl),
-      source_(scene.source),
+      scene_path_(scene.source),
       camera_(scene.camera),
       light_records_(flatten_lights(scene.lights, scene.source)),
       material_count_(scene.materials.size()),
@@ -98,27 +73,13 @@ Renderer::Renderer(ClContext& cl, const Scene& scene, int packet_width) try
       shade_(cl.program(), "shade_surface"),
       accumulate_(cl.program(), "accumulate"),
       resolve_(cl.program(), "resolve") {
-  // The shading data of every sub-scene, concatenated in the order flatten_sub_scenes
-  // numbers them: vertices, triangles (their vertex indices rebased), spheres, materials.
-  std::vector<zk_f4> p, n, s;
-  std::vector<Vec2> uv;
-  std::vector<glm::uvec4> tris;
-  std::vector<zk_u32> material;
-  for (const SceneGeometry& g : geometry_) {
-    const uint32_t base = static_cast<uint32_t>(p.size());
-    for (const Vec3& v : g.mesh.positions) p.push_back(f4(v));
-    for (const Vec3& v : g.mesh.normals) n.push_back(f4(v));
-    for (size_t i = 0; i < g.mesh.positions.size(); ++i) uv.push_back(g.mesh.uvs.empty() ? Vec2(0.0f) : g.mesh.uvs[i]);
-    for (const glm::uvec3& t : g.mesh.triangles) tris.emplace_back(t + glm::uvec3(base), 0u);
-    for (const Sphere3& sp : g.spheres) s.push_back(f4(sp.center, sp.radius));
-    material.insert(material.end(), g.material.begin(), g.material.end());
-  }
-  positions_.upload(cl_, p);
-  normals_.upload(cl_, n);
-  spheres_.upload(cl_, s);
-  uvs_.upload(cl_, uv);
-  triangles_.upload(cl_, tris);
-  prim_material_.upload(cl_, material);
+  const DevShading shading = flatten_shading(geometry_);
+  positions_.upload(cl_, shading.positions);
+  normals_.upload(cl_, shading.normals);
+  spheres_.upload(cl_, shading.spheres);
+  uvs_.upload(cl_, shading.uvs);
+  triangles_.upload(cl_, shading.triangles);
+  prim_material_.upload(cl_, shading.prim_material);
   geometry_ = {};
   materials_.upload(cl_, flatten_materials(scene.materials));
   const DevTextureSet textures = flatten_textures(scene.textures);
@@ -137,11 +98,11 @@ struct Renderer::FrameWork {
   size_t capacity = 0;         // rays per path queue
   size_t shadow_capacity = 0;  // rays in the shadow queue
   RenderStats stats;
-  std::vector<std::pair<Stage, cl_event>> events;
+  std::vector<std::pair<Stage, ClHandle<cl_event>>> events;  // released however the frame ends
 
   cl_event* timed(Stage s) {
-    events.emplace_back(s, nullptr);
-    return &events.back().second;
+    events.emplace_back(s, ClHandle<cl_event>());
+    return events.back().second.out();
   }
   // Rays one path ray at `depth` may send on: G glossy (or one mirror) + one refracted at
   // the camera ray's hit, a mirror + a refracted one deeper, none at the maximum depth.
@@ -161,32 +122,33 @@ void Renderer::trace_depth(FrameWork& work, zk_u32 depth, zk_u32 count) {
   ZK_ASSERT(chunk > 0, "a path queue smaller than one ray's children");
   for (zk_u32 first = 0; first < count; first += static_cast<zk_u32>(chunk)) {
     const zk_u32 end = static_cast<zk_u32>(std::min<size_t>(count, first + chunk));
-    const zk_u32 zeros[2] = {0, 0};
-    ZK_CL_CHECK(clEnqueueWriteBuffer(cl_.queue(), counters_.mem(), CL_FALSE, 0, sizeof zeros, zeros, 0, nullptr,
+    const DevQueueCounters zeros{};
+    ZK_CL_CHECK(clEnqueueWriteBuffer(cl_.queue(), counters_.mem(), CL_FALSE, 0, sizeof zeros, &zeros, 0, nullptr,
                                      nullptr));
     shade_.set_args(first, end, queue.rays, queue.hits, queue.paths, work.frame, positions_, normals_, uvs_, triangles_,
                     spheres_, prim_material_, tracer_.instance_buffer(), materials_, textures_, texels_, lights_, shadow_rays_, shadow_info_,
                     sums_, next.rays, next.paths, counters_);
     shade_.run(cl_, end - first, 64, work.timed(Stage::kShadeSurface));
     ++work.stats.shade_chunks;
-    zk_u32 counts[2] = {0, 0};
+    DevQueueCounters counts{};
     ZK_CL_CHECK(
-        clEnqueueReadBuffer(cl_.queue(), counters_.mem(), CL_TRUE, 0, sizeof counts, counts, 0, nullptr, nullptr));
-    ZK_ASSERT(counts[0] <= work.shadow_capacity && counts[1] <= (end - first) * children, "a ray queue overflowed");
-    if (counts[0] > 0) {
-      tracer_.enqueue_occluded(shadow_rays_, counts[0], occluded_, work.timed(Stage::kIntersectAny));
-      accumulate_.set_args(counts[0], shadow_info_, occluded_, sums_);
-      accumulate_.run(cl_, counts[0], 64, work.timed(Stage::kAccumulate));
+        clEnqueueReadBuffer(cl_.queue(), counters_.mem(), CL_TRUE, 0, sizeof counts, &counts, 0, nullptr, nullptr));
+    ZK_ASSERT(counts.shadow_rays <= work.shadow_capacity && counts.next_rays <= (end - first) * children,
+              "a ray queue overflowed");
+    if (counts.shadow_rays > 0) {
+      tracer_.enqueue_occluded(shadow_rays_, counts.shadow_rays, occluded_, work.timed(Stage::kIntersectAny));
+      accumulate_.set_args(counts.shadow_rays, shadow_info_, occluded_, sums_);
+      accumulate_.run(cl_, counts.shadow_rays, 64, work.timed(Stage::kAccumulate));
     }
-    work.stats.shadow_rays += counts[0];
-    if (counts[1] > 0) trace_depth(work, depth + 1, counts[1]);
+    work.stats.shadow_rays += counts.shadow_rays;
+    if (counts.next_rays > 0) trace_depth(work, depth + 1, counts.next_rays);
   }
   if (depth > 0) work.stats.secondary_rays += count;
   work.stats.max_depth_reached = std::max(work.stats.max_depth_reached, static_cast<int>(depth));
 }
 
 void Renderer::set_lights(const std::vector<Light>& lights) {
-  light_records_ = flatten_lights(lights, source_);
+  light_records_ = flatten_lights(lights, scene_path_);
   lights_.upload(cl_, light_records_);
 }
 
@@ -245,10 +207,7 @@ std::vector<float> Renderer::render(const RenderSettings& settings, RenderStats*
   // Shadow rays a path ray may spawn: one per point light, its samples per area light.
   FrameWork work;
   work.frame = frame;
-  for (const DevLight& l : light_records_) {
-    const zk_u32 own = ZK_AS_U32(l.color.w);
-    work.shadows_per_ray += ZK_AS_U32(l.position.w) == ZK_LIGHT_POINT ? 1 : (own > 0 ? own : frame.area_samples);
-  }
+  for (const DevLight& l : light_records_) work.shadows_per_ray += zk_light_shadow_rays(l, frame.area_samples);
   // Every depth's path queue holds Q rays; a chunk shaded at once fills at most the next
   // queue and the shadow queue (Q × shadow rays per ray). Q from the memory budget.
   const size_t budget = memory_budget_ > 0 ? memory_budget_
@@ -256,7 +215,7 @@ std::vector<float> Renderer::render(const RenderSettings& settings, RenderStats*
                                                               cl_.device().max_alloc_bytes);
   const size_t depths = frame.max_depth + 1;
   const size_t fixed_bytes = 3 * pixels * sizeof(int64_t) + pixels * (sizeof(zk_u32) + sizeof(zk_f4)) +
-                             2 * sizeof(zk_u32) + sizeof(DevRay) + sizeof(DevPathState) + sizeof(DevHit);
+                             sizeof(DevQueueCounters) + sizeof(DevRay) + sizeof(DevPathState) + sizeof(DevHit);
   const size_t queue_bytes_per_ray = depths * (sizeof(DevRay) + sizeof(DevPathState) + sizeof(DevHit)) +
                                      work.shadows_per_ray * (sizeof(DevRay) + sizeof(DevShadowInfo) + sizeof(zk_u32));
   const size_t most_children = std::max<size_t>(1, work.children(0));
@@ -270,7 +229,7 @@ std::vector<float> Renderer::render(const RenderSettings& settings, RenderStats*
   work.shadow_capacity = std::max<size_t>(1, capacity * work.shadows_per_ray);
 
   pixel_order_.upload(cl_, tile_order(width, height, settings.tile_size));
-  counters_.reserve(cl_, 2);
+  counters_.reserve(cl_, 1);
   sums_.reserve(cl_, 3 * pixels);
   image_.reserve(cl_, pixels);
   if (queues_.size() < depths + 1) queues_.resize(depths + 1);
@@ -304,11 +263,8 @@ std::vector<float> Renderer::render(const RenderSettings& settings, RenderStats*
   const std::vector<zk_f4> image = image_.download(cl_);
 
   RenderStats& stats = work.stats;
-  for (auto& [stage, e] : work.events) {
-    if (e == nullptr) continue;
-    stats.stage_ms[static_cast<int>(stage)] += event_ms(e);
-    clReleaseEvent(e);
-  }
+  for (const auto& [stage, e] : work.events)
+    if (e) stats.stage_ms[static_cast<int>(stage)] += event_ms(e.get());
   std::vector<float> rgb(3 * pixels);
   for (size_t i = 0; i < pixels; ++i) rgb[3 * i] = image[i].x, rgb[3 * i + 1] = image[i].y, rgb[3 * i + 2] = image[i].z;
   stats.total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

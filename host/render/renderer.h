@@ -1,6 +1,6 @@
-// The Whitted renderer's frame loop (DESIGN §1): pixels in tile order, cut into batches
-// that fit the device; per batch generate_camera_rays → intersect_closest → shade_surface →
-// intersect_any (shadow rays) → accumulate; then resolve.
+// The Whitted renderer's frame loop (docs/architecture.md, "One frame"): pixels in tile order,
+// cut into batches that fit the device; per batch generate_camera_rays → intersect_closest →
+// shade_surface → intersect_any (shadow rays) → accumulate; then resolve.
 //
 //   Renderer renderer(cl, scene);                    // bakes, builds the tree, uploads
 //   RenderStats stats;
@@ -73,7 +73,7 @@ class Renderer {
 
  private:
   ClContext& cl_;
-  std::string source_;
+  std::string scene_path_;  // the scene's file, for messages
   Camera camera_;
   std::vector<DevLight> light_records_;
   size_t material_count_ = 0;
@@ -103,7 +103,8 @@ class Renderer {
   std::vector<PathQueue> queues_;
   ClBuffer<DevRay> shadow_rays_;
   ClBuffer<DevShadowInfo> shadow_info_;
-  ClBuffer<zk_u32> occluded_, counters_;  // counters_: shadow rays, next-depth rays
+  ClBuffer<zk_u32> occluded_;
+  ClBuffer<DevQueueCounters> counters_;  // what shade_surface wrote to the queues
   ClBuffer<int64_t> sums_;
   ClBuffer<zk_f4> image_;
 

@@ -12,6 +12,12 @@
 
 namespace zrak {
 
+// A sphere in some space (the world, or a sub-scene's): the kd-tree's other primitive.
+struct Sphere3 {
+  Vec3 center{0.0f};
+  float radius = 1.0f;
+};
+
 struct Mesh {
   std::string source;                 // the file it was loaded from ("" when built in code)
   std::vector<Vec3> positions;

@@ -1,5 +1,6 @@
 // Model files with their materials. How each format's material becomes zrak's Material
-// (DESIGN §5: C colour, kd, ks, n, kr, g, kt, η, σ); docs/scene-format.md points here.
+// (docs/architecture.md, "Shading model": C colour, kd, ks, n, kr, g, kt, η, σ);
+// docs/scene-format.md points here.
 //
 // Every format (what Assimp 5.2 exposes)
 //   - One MeshObject per file, named after the file's stem: every triangle part merged (as
@@ -18,10 +19,11 @@
 //     TextureWrap (u's mode when u and v differ, with a warning); its UV transform's scaling
 //     and translation become uv_scale/uv_offset (a rotation is ignored, with a warning). Only
 //     UV channel 0 exists in a Mesh. Assimp flips glTF's v, so v = 0 is the bottom everywhere.
-//   - Per-vertex colours (PLY, OBJ's "v x y z r g b", glTF COLOR_0) are ignored: DESIGN §5 has
-//     no vertex colour; such a file is shaded with its material (Assimp's PLY default: grey).
-//   - Emission (OBJ Ke, glTF emissive) is not a surface parameter in §5 and is ignored here;
-//     the OBJ convention (obj_convention.cpp) reads Ke for its light objects.
+//   - Per-vertex colours (PLY, OBJ's "v x y z r g b", glTF COLOR_0) are ignored: the shading
+//     model (docs/architecture.md, "Shading model") has no vertex colour; such a file is
+//     shaded with its material (Assimp's PLY default: grey).
+//   - Emission (OBJ Ke, glTF emissive) is not a surface parameter of that model and is ignored
+//     here; the OBJ convention (obj_convention.cpp) reads Ke for its light objects.
 //
 // OBJ/MTL, 3DS, PLY and every non-glTF format: the Phong keys
 //   color      = Kd  ($clr.diffuse), × map_Kd (aiTextureType_DIFFUSE, RGB);   kd = 1

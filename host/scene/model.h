@@ -1,5 +1,6 @@
 // Model files with their materials: a mesh through Assimp plus what its file says about
-// surfaces (OBJ/MTL, 3DS, PLY, glTF 2.0), mapped onto zrak's Material (DESIGN §5).
+// surfaces (OBJ/MTL, 3DS, PLY, glTF 2.0), mapped onto zrak's Material
+// (docs/architecture.md, "Shading model").
 #pragma once
 
 #include <string>

@@ -1,6 +1,6 @@
-// What a scene is on the host: camera, lights, materials (DESIGN §5), textures, meshes,
-// spheres and render settings. Loaders fill it (scene_json.h, obj_convention.h, model.h);
-// the renderer flattens it for the device (host/device/flatten.h).
+// What a scene is on the host: camera, lights, materials (docs/architecture.md, "Shading
+// model"), textures, meshes, spheres and render settings. Loaders fill it (scene_json.h,
+// obj_convention.h, model.h); the renderer flattens it for the device (host/device/flatten.h).
 #pragma once
 
 #include <cstdint>
@@ -40,7 +40,8 @@ struct MaterialParam {
   static MaterialParam rgb(const Vec3& c) { return {c, -1, Vec2(1.0f), Vec2(0.0f)}; }
 };
 
-// DESIGN §5's Phong/Whitted material. Defaults: a matte light grey.
+// The Phong/Whitted material (docs/architecture.md, "Shading model"). Defaults: a matte light
+// grey.
 struct Material {
   std::string name;
   MaterialParam color = MaterialParam::rgb(Vec3(0.8f));  // C, RGB
@@ -56,8 +57,8 @@ struct Material {
 
 // --- Geometry ------------------------------------------------------------------------------
 
-// A triangle mesh placed in the world. Triangles keep object space; world_from_object
-// places them (the renderer bakes it, or instances it once moving content exists).
+// A triangle mesh placed in the world (or, in a SubScene, in the sub-scene's space).
+// Triangles keep object space; the renderer bakes world_from_object into them.
 struct MeshObject {
   std::string name;   // from the scene file or the model's part name
   std::string group;  // named group it belongs to ("" for none)
@@ -122,7 +123,7 @@ struct RenderSettings {
   bool jitter = false;           // jitter even one sample per pixel (always with more than one)
 };
 
-// --- Moving content (DESIGN §1) ---------------------------------------------------------
+// --- Moving content (docs/architecture.md, "Moving content") ---------------------------
 
 // Geometry in a space of its own, built into its own kd-tree once; instances place it.
 // Its meshes' world_from_object place them in the sub-scene's space (baked at build).

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "host/accel/primitive.h"
+#include "host/scene/mesh.h"
 #include "host/scene/scene.h"
 
 namespace zrak {

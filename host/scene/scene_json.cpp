@@ -26,6 +26,7 @@
 #include "host/scene/json_document.h"
 #include "host/scene/model.h"
 #include "host/scene/texture.h"
+#include "host/core/image_size.h"
 
 namespace zrak {
 namespace {
@@ -160,8 +161,8 @@ class SceneLoader {
       const Node size = s["size"];
       if (!size.v->is_array() || size.v->size() != 2)
         size.fail("expected [width, height], " + size.found());
-      out.width = static_cast<int>(size.item(0).integer(1, 16384));
-      out.height = static_cast<int>(size.item(1).integer(1, 16384));
+      out.width = static_cast<int>(size.item(0).integer(1, kMaxImageSide));
+      out.height = static_cast<int>(size.item(1).integer(1, kMaxImageSide));
     }
     if (s.has("spp")) out.samples_per_pixel = static_cast<int>(s["spp"].integer(1, 65536));
     if (s.has("depth")) out.max_depth = static_cast<int>(s["depth"].integer(0, 64));

@@ -1,6 +1,6 @@
 // Textures: loaded with OpenImageIO into linear float, sampled bilinearly with wrap modes in
-// code (no OpenCL images, DESIGN §3). sample_bilinear is the host reference of the kernel's
-// filter (kernels/lib/texture.cl, with the renderer).
+// code (no OpenCL images: docs/architecture.md, "Device records"). sample_bilinear is the host
+// reference of the kernel's filter (kernels/lib/texture.cl, with the renderer).
 #pragma once
 
 #include <string>

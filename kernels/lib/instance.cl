@@ -1,7 +1,8 @@
-/* Two-level traversal (DESIGN §1): the top-level BVH over instances, each instance's ray
- * transformed into its sub-scene's space and traced through that sub-scene's kd-tree. The
- * transformed direction keeps its length, so t is the same in both spaces and the closest
- * hit over all instances is the smallest t. The host reference is host/accel/instances.cpp. */
+/* Two-level traversal (docs/architecture.md, "Moving content"): the top-level BVH over
+ * instances, each instance's ray transformed into its sub-scene's space and traced through that
+ * sub-scene's kd-tree. The transformed direction keeps its length, so t is the same in both
+ * spaces and the closest hit over all instances is the smallest t. The host reference is
+ * host/accel/instances.cpp. */
 
 inline float3 zk_to_object_point(__global const DevInstance* inst, float3 p) {
   return (float3)(dot(inst->object_from_world[0].xyz, p) + inst->object_from_world[0].w,

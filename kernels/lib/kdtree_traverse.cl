@@ -33,7 +33,7 @@ inline int zk_intersect_primitive(__global const DevPrimitive* p, float3 org, fl
                                            : zk_intersect_triangle(p, org, dir, tmin, tmax, t, u, v);
 }
 
-inline DevHit zk_kd_traverse(__global const DevKdNode* nodes, __global const DevPrimitive* leaf_tris,
+inline DevHit zk_kd_traverse(__global const DevKdNode* nodes, __global const DevPrimitive* leaf_prims,
                              DevKdInfo info, DevRay ray, int any_hit) {
   DevHit hit;
   hit.t = ray.dir_tmax.w;
@@ -92,7 +92,7 @@ inline DevHit zk_kd_traverse(__global const DevKdNode* nodes, __global const Dev
      * primitives are tested in. */
     const uint count = zk_node_prim_count(node), offset = zk_node_prim_offset(node);
     for (uint i = 0; i < count; ++i) {
-      __global const DevPrimitive* prim = leaf_tris + offset + i;
+      __global const DevPrimitive* prim = leaf_prims + offset + i;
       const uint id = as_uint(prim->b.w);
       float t, u, v;
       if (zk_intersect_primitive(prim, org, dir, ray_tmin, hit.t, &t, &u, &v) && zk_closer(t, id, hit.t, hit.id)) {

@@ -1,12 +1,12 @@
 /* Packet traversal for CPU devices: one work item traces ZK_PACKET_WIDTH rays at once in
  * SIMD vectors (Wald 2001, the kernel of "Interactive Rendering with Coherent Ray
  * Tracing"). On a CPU OpenCL driver a work item is one SIMD thread; a packet of 16 rays in
- * float16 fills an AVX-512 register (two AVX2 ones), and every node and triangle record is
+ * float16 fills an AVX-512 register (two AVX2 ones), and every node and primitive record is
  * loaded once for all of them. GPUs already run rays in SIMD across work items and use the
  * one-ray traversal of kdtree_traverse.cl (ZK_PACKET_WIDTH = 1).
  *
  * Per lane this computes exactly what zk_kd_traverse computes: the same node intervals, the
- * same triangle arithmetic, and a leaf's primitives tested only for the lanes whose own
+ * same primitive arithmetic, and a leaf's primitives tested only for the lanes whose own
  * interval reaches it. A packet visits the child below a split first when any of its active
  * rays meets it first; a lane that would have gone the other way still gets its exact
  * interval for each child and visits the same leaves, in another order. With ties broken by
@@ -131,7 +131,7 @@ inline zk_pi zk_intersect_sphere_packet(__global const DevPrimitive* s, const Zk
   return m;
 }
 
-inline ZkPacketHit zk_kd_traverse_packet(__global const DevKdNode* nodes, __global const DevPrimitive* leaf_tris,
+inline ZkPacketHit zk_kd_traverse_packet(__global const DevKdNode* nodes, __global const DevPrimitive* leaf_prims,
                                          DevKdInfo info, const ZkPacket* p, int any_hit) {
   ZkPacketHit hit;
   hit.t = p->tmax;
@@ -229,7 +229,7 @@ inline ZkPacketHit zk_kd_traverse_packet(__global const DevKdNode* nodes, __glob
       } else {
         const uint count = zk_node_prim_count(node), offset = zk_node_prim_offset(node);
         for (uint i = 0; i < count; ++i) {
-          __global const DevPrimitive* prim = leaf_tris + offset + i;
+          __global const DevPrimitive* prim = leaf_prims + offset + i;
           /* Only the lanes whose own interval reaches this leaf: each lane tests exactly
            * the leaves its one-ray traversal would, whatever its packet. */
           const zk_pi m = as_uint(prim->n.w) == ZK_PRIM_SPHERE ? zk_intersect_sphere_packet(prim, p, active, &hit)

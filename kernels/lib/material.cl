@@ -1,5 +1,6 @@
-/* Material parameters at a hit (DESIGN §5): constant × texture(uv · scale + offset), operation
- * for operation the host reference host/scene/material.cpp. */
+/* Material parameters at a hit (docs/architecture.md, "Shading model"):
+ * constant × texture(uv · scale + offset), operation for operation the host reference
+ * host/scene/material.cpp. */
 inline float3 zk_material_sample(DevMaterialParam p, __global const DevTexture* textures,
                                  __global const float* texels, float2 uv) {
   const float2 st = (float2)(uv.x * p.uv.x + p.uv.z, uv.y * p.uv.y + p.uv.w);

@@ -1,6 +1,6 @@
-/* Counter-based random numbers (DESIGN §4): a number is a hash of (frame seed, pixel, sample,
- * ray-tree address, purpose), so it is the same whatever order rays run in. The host's copy
- * for tests is in tests/support/render_reference.h. */
+/* Counter-based random numbers (docs/architecture.md, "Determinism"): a number is a hash of
+ * (frame seed, pixel, sample, ray-tree address, purpose), so it is the same whatever order rays
+ * run in. The host's copy for tests is in tests/support/render_reference.h. */
 inline uint zk_pcg(uint v) {
   const uint state = v * 747796405u + 2891336453u;
   const uint word = ((state >> ((state >> 28u) + 4u)) ^ state) * 277803737u;

@@ -1,10 +1,11 @@
 /* zrak_shared.h — THE one header read by both the C++ host and the OpenCL C kernels.
  *
  * Every struct that crosses to the device is defined here, once, and named Dev….
- * Rules (DESIGN §3): no float3, bool, size_t, pointers, bit-fields or enum-typed fields;
- * padding is a named field; every field carries its byte offset. The host checks size,
- * alignment and every offset with static_assert (host/device/layout_check.cpp); the device
- * writes the same numbers from the `probe_layout` kernel and a [cl] test compares them.
+ * Rules (docs/architecture.md, "Device records"): no float3, bool, size_t, pointers, bit-fields
+ * or enum-typed fields; padding is a named field; every field carries its byte offset. The host
+ * checks size, alignment and every offset with static_assert (host/device/layout_check.cpp);
+ * the device writes the same numbers from the `probe_layout` kernel and a [cl] test compares
+ * them.
  */
 #ifndef ZRAK_SHARED_H
 #define ZRAK_SHARED_H
@@ -46,15 +47,15 @@ static inline zk_u32 zk_as_u32_(float f) {
  * entries. The builder asserts it (host/accel/kdtree_builder.cpp). */
 #define ZK_KD_MAX_DEPTH 48
 
-/* Triangle id of a ray that hit nothing. */
+/* Primitive id of a ray that hit nothing. */
 #define ZK_MISS 0xFFFFFFFFu
 
 /* ---------------------------------------------------------------------------------------
  * kd-tree node, 8 bytes (pbrt's layout).
  *   interior: word0 = split position (float bits); word1 = axis (bits 0-1: 0 x, 1 y, 2 z)
  *             | index of the child above the split << 2. The child below is this node + 1.
- *   leaf:     word0 = offset of the first entry in the leaf triangle-index list;
- *             word1 = 3 | triangle count << 2.
+ *   leaf:     word0 = offset of the first entry in the leaf primitive-index list;
+ *             word1 = 3 | primitive count << 2.
  * Decode only with the zk_node_* helpers below.
  * ------------------------------------------------------------------------------------- */
 typedef struct DevKdNode {
@@ -116,7 +117,7 @@ typedef struct DevRay {
 
 typedef struct DevHit {
   zk_f32 t;  /* offset  0: ray parameter of the closest hit */
-  zk_u32 id; /* offset  4: triangle id, ZK_MISS when nothing was hit */
+  zk_u32 id; /* offset  4: primitive id, ZK_MISS when nothing was hit */
   zk_f32 u;  /* offset  8: barycentric weight of vertex 1 */
   zk_f32 v;  /* offset 12: barycentric weight of vertex 2 */
 } DevHit;    /* total: 16 bytes */
@@ -151,9 +152,10 @@ typedef struct DevTexture {
 } DevTexture;      /* total: 32 bytes */
 
 /* ---------------------------------------------------------------------------------------
- * A material parameter (DESIGN §5): constant × texture(uv · scale + offset), the texture
- * optional. RGB parameters use value.xyz; scalar ones value.x (an RGB texture's mean
- * scales it). Evaluated by kernels/lib/material.cl; host reference host/scene/material.cpp.
+ * A material parameter (docs/architecture.md, "Shading model"):
+ * constant × texture(uv · scale + offset), the texture optional. RGB parameters use value.xyz; scalar ones value.x (an RGB
+ * texture's mean scales it). Evaluated by kernels/lib/material.cl; host reference
+ * host/scene/material.cpp.
  * ------------------------------------------------------------------------------------- */
 #define ZK_NO_TEXTURE 0xFFFFFFFFu
 
@@ -185,11 +187,12 @@ typedef struct DevKdInfo {
 } DevKdInfo;        /* total: 32 bytes */
 
 /* ---------------------------------------------------------------------------------------
- * Two levels (DESIGN §1): sub-scenes, each with its own kd-tree in its own space, placed by
- * instances; a small BVH over the instances' world bounds, rebuilt every frame. A ray is
- * transformed into a sub-scene's space on entry (its direction is not renormalised, so t
- * means the same in both spaces). A hit's id is the instance's id_base + the primitive's
- * id in its sub-scene: unique per instanced primitive, and instances are in id_base order.
+ * Two levels (docs/architecture.md, "Moving content"): sub-scenes, each with its own kd-tree in
+ * its own space, placed by instances; a small BVH over the instances' world bounds, rebuilt
+ * every frame. A ray is transformed into a sub-scene's space on entry (its direction is not
+ * renormalised, so t means the same in both spaces). A hit's id is the instance's id_base + the
+ * primitive's id in its sub-scene: unique per instanced primitive, and instances are in id_base
+ * order.
  * ------------------------------------------------------------------------------------- */
 #define ZK_TLAS_MAX_DEPTH 64
 #define ZK_NO_MATERIAL 0xFFFFFFFFu
@@ -230,10 +233,18 @@ typedef struct DevTlasNode {
 
 typedef struct DevLight {
   zk_f4 position; /* offset  0: point, or the centre of the rectangle, sphere or disk; w = kind (ZK_LIGHT_*, uint bits) */
-  zk_f4 color;    /* offset 16: emitted RGB (E of DESIGN §5); w = samples (uint bits; 0: the frame's) */
+  zk_f4 color;    /* offset 16: emitted RGB (E in docs/architecture.md, "Shading model"); w = samples (uint bits; 0: the frame's) */
   zk_f4 edge_u;   /* offset 32: rectangle: an edge (full length) | disk: the unit normal of its lit side; w = radius */
   zk_f4 edge_v;   /* offset 48: rectangle: the other edge; w = pad */
 } DevLight;       /* total: 64 bytes */
+
+/* Shadow rays one shaded hit sends towards a light: one to a point light, the light's own
+ * sample count (or the frame's, `area_samples`, when it has none) to an area light. The
+ * renderer sizes the shadow queue by the same count shade_surface sends. */
+static ZK_INLINE zk_u32 zk_light_shadow_rays(DevLight light, zk_u32 area_samples) {
+  const zk_u32 own = ZK_AS_U32(light.color.w);
+  return ZK_AS_U32(light.position.w) == ZK_LIGHT_POINT ? 1u : (own > 0u ? own : area_samples);
+}
 
 /* Everything a frame's stages share, passed by value. */
 typedef struct DevFrame {
@@ -276,8 +287,16 @@ typedef struct DevShadowInfo {
   zk_f4 contribution; /* offset 0: RGB; w = pixel (uint bits) */
 } DevShadowInfo;      /* total: 16 bytes */
 
+/* The counts shade_surface hands queue slots out by (an atomic increment each); the host
+ * zeroes them before a chunk and reads them after it. */
+typedef struct DevQueueCounters {
+  zk_u32 shadow_rays; /* offset 0: rays written to the shadow queue */
+  zk_u32 next_rays;   /* offset 4: rays written to the next depth's path queue */
+} DevQueueCounters;   /* total: 8 bytes */
+
 /* Pixel sums: fixed point, ZK_FIXED_ONE per unit, added with 64-bit integer atomics so that
- * the sum is the same whatever order rays ran in (DESIGN §4). */
+ * the sum is the same whatever order rays ran in
+ * (docs/architecture.md, "Determinism"). */
 #define ZK_FIXED_ONE 16777216.0f
 
 /* ---------------------------------------------------------------------------------------
@@ -386,6 +405,9 @@ typedef struct DevShadowInfo {
   F(DevPathState, depth, 40)        \
   F(DevPathState, address, 44)      \
   S(DevShadowInfo, 16, 16)          \
-  F(DevShadowInfo, contribution, 0)
+  F(DevShadowInfo, contribution, 0) \
+  S(DevQueueCounters, 8, 4)         \
+  F(DevQueueCounters, shadow_rays, 0) \
+  F(DevQueueCounters, next_rays, 4)
 
 #endif /* ZRAK_SHARED_H */

@@ -1,4 +1,5 @@
-/* shade_surface — DESIGN §5's direct light at each path ray's closest hit.
+/* shade_surface — the shading model (docs/architecture.md, "Shading model") at each path
+ * ray's closest hit.
  * Reads:  rays, hits, paths [first, end) (a chunk of the path queue); the scene's shading
  *         data (every sub-scene's positions, normals, uvs and vertex indices of triangles;
  *         spheres; a material per primitive), the instances, materials, textures, lights,
@@ -32,19 +33,22 @@ __kernel void shade_surface(uint first, uint end, __global const DevRay* rays, _
                             __global const float* texels, __global const DevLight* lights,
                             __global DevRay* shadow_rays, __global DevShadowInfo* shadow_info,
                             __global long* sums, __global DevRay* next_rays, __global DevPathState* next_paths,
-                            __global uint* counters) {
-  /* counters[0]: shadow rays written, counters[1]: next-depth rays written. */
-  __global uint* shadow_count = counters;
-  __global uint* next_count = counters + 1;
+                            __global DevQueueCounters* counters) {
+  __global uint* shadow_count = &counters->shadow_rays;
+  __global uint* next_count = &counters->next_rays;
   const uint i = first + get_global_id(0);
   if (i >= end) return;
   const DevHit hit = hits[i];
   const DevPathState path = paths[i];
   const DevRay ray = rays[i];
-  /* Inside a medium the weight falls by exp(-σ·d) over the distance d travelled. */
+  /* Inside a medium the weight falls by exp(-σ·d) over the distance d travelled, in each
+   * channel whose σ is not 0 (a ray leaving an open mesh runs to d = ∞, where σ = 0 would
+   * make 0·∞ a NaN: that channel keeps its weight, the others fall to 0). */
   float3 weight = path.weight.xyz;
-  if (any(path.absorption.xyz > 0.0f))
-    weight *= exp(-path.absorption.xyz * (hit.t * length(ray.dir_tmax.xyz)));
+  if (any(path.absorption.xyz > 0.0f)) {
+    const float3 sigma = path.absorption.xyz;
+    weight *= select((float3)(1.0f), exp(-sigma * (hit.t * length(ray.dir_tmax.xyz))), isgreater(sigma, (float3)(0.0f)));
+  }
   if (hit.id == ZK_MISS) {
     zk_add_to_pixel(sums, path.pixel, weight * frame.background.xyz);
     return;
@@ -95,9 +99,7 @@ __kernel void shade_surface(uint first, uint end, __global const DevRay* rays, _
   for (uint l = 0; l < frame.light_count; ++l) {
     const DevLight light = lights[l];
     const uint kind = as_uint(light.position.w);
-    uint samples = as_uint(light.color.w);
-    if (kind == ZK_LIGHT_POINT) samples = 1u;
-    else if (samples == 0u) samples = frame.area_samples;
+    const uint samples = zk_light_shadow_rays(light, frame.area_samples);
     /* The side a rectangle (edge_u × edge_v) or a disk (its normal) lights; a disk's plane. */
     const float3 facing = kind == ZK_LIGHT_DISK ? light.edge_u.xyz : cross(light.edge_u.xyz, light.edge_v.xyz);
     const float radius = light.edge_u.w;

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "host/render/renderer.h"
-#include "host/scene/animated_scene.h"
+#include "host/animated/animated_scene.h"
 #include "tests/support/cl_fixture.h"
 
 using namespace zrak;

@@ -16,7 +16,7 @@
 #include "demos/scenes/procedural.h"
 #include "host/core/check.h"
 #include "host/core/image_io.h"
-#include "host/render/ray_sets.h"
+#include "host/accel/ray_sets.h"
 #include "host/render/renderer.h"
 #include "tests/support/cl_fixture.h"
 

@@ -12,7 +12,7 @@
 #include "host/accel/embree_reference.h"
 #include "host/accel/kdtree.h"
 #include "host/accel/triangle_wald.h"
-#include "host/render/ray_sets.h"
+#include "host/accel/ray_sets.h"
 #include "host/render/ray_tracer.h"
 #include "host/scene/mesh.h"
 #include "tests/support/cl_fixture.h"

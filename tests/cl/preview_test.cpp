@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "host/render/preview.h"
-#include "host/render/ray_sets.h"
+#include "host/accel/ray_sets.h"
 #include "host/scene/texture.h"
 #include "tests/support/cl_fixture.h"
 

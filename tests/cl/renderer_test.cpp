@@ -1,11 +1,14 @@
-// The renderer against DESIGN §5's formula evaluated on the host in double precision.
+// The renderer against the shading model's formula (docs/architecture.md, "Shading model")
+// evaluated on the host in double precision.
 #include <catch2/catch.hpp>
+
+#include <glm/gtc/matrix_transform.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 
-#include "host/render/ray_sets.h"
+#include "host/accel/ray_sets.h"
 #include "host/render/renderer.h"
 #include "tests/support/cl_fixture.h"
 #include "tests/support/render_scenes.h"
@@ -13,7 +16,7 @@
 using namespace zrak;
 using namespace zrak::test;
 
-TEST_CASE("renderer: a sphere under a point light is DESIGN §5's formula, pixel by pixel", "[cl]") {
+TEST_CASE("renderer: a sphere under a point light is the shading model's formula, pixel by pixel", "[cl]") {
   Scene scene;
   scene.materials.push_back(phong_material({0.8f, 0.4f, 0.2f}, 0.7f, 0.5f, 20.0f));
   scene.spheres.push_back({"ball", "", Vec3(0.0f), 1.0f, 1});
@@ -249,6 +252,34 @@ TEST_CASE("renderer: a slab with η = 1 and σ = 0 is invisible — with σ > 0 
       checked += b.x > 0.2f;
     }
   CHECK(checked > 30);  // the ball is in view, lit
+}
+
+// One face of glass, nothing behind it: the refracted ray enters the medium and never
+// leaves it (d = ∞). A channel with σ > 0 falls to 0 there, one with σ = 0 keeps the
+// background; neither may become 0·∞ = NaN.
+TEST_CASE("renderer: a ray that enters an absorbing medium and never leaves it is finite, per channel", "[cl]") {
+  Scene scene;
+  Material glass = phong_material(Vec3(1.0f), 0.0f, 0.0f, 1.0f);
+  glass.kt = MaterialParam::value(1.0f);
+  glass.ior = MaterialParam::value(1.0f);
+  glass.absorption = MaterialParam::rgb({0.5f, 0.0f, 0.0f});
+  scene.materials.push_back(glass);
+  MeshObject face = floor_quad(10.0f, 1);
+  face.world_from_object = glm::rotate(glm::mat4(1.0f), glm::radians(90.0f), glm::vec3(1, 0, 0));  // faces +z
+  scene.meshes.push_back(face);
+  RenderSettings s;
+  s.width = s.height = 8;
+  s.background = Vec3(1.0f);
+  s.ambient = Vec3(0.0f);
+  const std::vector<float> rgb = Renderer(test_cl_context(), scene).render(s);
+  for (int y = 0; y < s.height; ++y)
+    for (int x = 0; x < s.width; ++x) {
+      const Vec3 p = pixel(rgb, s.width, x, y);
+      CAPTURE(x, y, p.x, p.y, p.z);
+      CHECK(p.x == 0.0f);
+      CHECK(p.y == Approx(1.0f));
+      CHECK(p.z == Approx(1.0f));
+    }
 }
 
 TEST_CASE("renderer: past the critical angle, refraction reflects totally (as a mirror would)", "[cl]") {

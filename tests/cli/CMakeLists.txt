@@ -167,3 +167,7 @@ if(ZRAK_SLOW_CLI_TESTS)
   zrak_cli_script("bench --demos: demos_fps.csv, the chart and the table" bench_demos_test.sh
     ${ZRAK_BIN} ${CMAKE_CURRENT_BINARY_DIR}/bench-demos driving 32)
 endif()
+
+# The layer order the build enforces (tools/check_layers.cmake) refuses what it should.
+add_test(NAME "cli: layers: an upward include and an include cycle fail the check"
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_layers_test.sh ${PROJECT_SOURCE_DIR})

@@ -1,11 +1,12 @@
 // What the renderer tests share: the camera ray through a pixel's centre as
-// generate_camera_rays makes it, DESIGN §5's Phong term in double precision, and small scenes.
+// generate_camera_rays makes it, the Phong term in double precision (docs/architecture.md,
+// "Shading model"), and small scenes.
 #pragma once
 
 #include <cmath>
 #include <vector>
 
-#include "host/render/ray_sets.h"
+#include "host/accel/ray_sets.h"
 #include "host/scene/scene.h"
 
 namespace zrak::test {
@@ -22,7 +23,8 @@ inline Vec3 pixel(const std::vector<float>& rgb, int w, int x, int y) {
   return {p[0], p[1], p[2]};
 }
 
-// DESIGN §5 without reflection or refraction: vis·E·(kd·C·max(0, N·L) + ks·max(0, R·V)^n).
+// The shading model (docs/architecture.md, "Shading model") without reflection or refraction:
+// vis·E·(kd·C·max(0, N·L) + ks·max(0, R·V)^n).
 inline DVec3 phong(const DVec3& n, const DVec3& v, const DVec3& l, const DVec3& e, const DVec3& kd_c, double ks,
                    double shine) {
   const double ndl = glm::dot(n, l);

@@ -14,22 +14,19 @@
 #include "host/accel/kdtree.h"
 #include "host/cl/context.h"
 #include "host/core/check.h"
-#include "host/render/ray_sets.h"
+#include "host/accel/ray_sets.h"
 #include "host/render/ray_tracer.h"
 #include "host/scene/mesh.h"
 #include "tools/zrak/bench_stats.h"
 #ifdef ZRAK_HAVE_EMBREE
 #include "host/accel/embree_reference.h"
+#include "host/core/timing.h"
+#include "host/core/image_size.h"
 #endif
 
 namespace zrak {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double ms_since(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
 
 double mrays_per_s(size_t rays, double seconds) {
   return seconds > 0.0 ? static_cast<double>(rays) / seconds * 1e-6 : 0.0;
@@ -182,8 +179,9 @@ void print_row(const Row& row, bool with_embree) {
 
 void check_options(const BenchOptions& o) {
   if (o.mesh.empty()) throw Error("bench: --mesh FILE is required");
-  if (o.size < 1 || o.size > 16384)
-    throw Error("bench: --size must be between 1 and 16384 pixels, not " + std::to_string(o.size));
+  if (o.size < 1 || o.size > kMaxImageSide)
+    throw Error("bench: --size must be between 1 and " + std::to_string(kMaxImageSide) + " pixels, not " +
+                std::to_string(o.size));
   if (o.runs < 1) throw Error("bench: --runs must be at least 1, not " + std::to_string(o.runs));
 }
 

@@ -3,7 +3,7 @@
 //
 //   zrak bench --mesh scenes/bunny/bun_zipper.ply --size 1024 --embree
 //
-// Ray sets (host/render/ray_sets.h), all made from one pinhole camera framing the mesh:
+// Ray sets (host/accel/ray_sets.h), all made from one pinhole camera framing the mesh:
 //   primary  one closest-hit ray per pixel, size x size, every pixel counted (misses too)
 //   shadow   one occlusion ray from each primary hit to bench_light_position()
 //   incoh.   one closest-hit ray per primary hit, cosine-weighted about the normal

@@ -9,27 +9,9 @@
 
 #include "host/cl/context.h"
 #include "host/core/check.h"
+#include "host/core/image_size.h"
 #include "tools/zrak/bench.h"
 #include "tools/zrak/commands.h"
-
-namespace {
-
-constexpr int kMaxImageSide = 16384;
-
-// A whole number in 1..kMaxImageSide, the whole of `s`.
-bool parse_side(std::string_view s, int& out) {
-  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
-  return ec == std::errc() && end == s.data() + s.size() && out >= 1 && out <= kMaxImageSide;
-}
-
-// "1024x768" or "1024" (square).
-bool parse_size(const std::string& s, int& w, int& h) {
-  const size_t x = s.find_first_of("xX");
-  if (x == std::string::npos) return parse_side(s, w) && parse_side(s, h);
-  return parse_side(std::string_view(s).substr(0, x), w) && parse_side(std::string_view(s).substr(x + 1), h);
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // tables appear line by line, also through a pipe
@@ -107,8 +89,8 @@ int main(int argc, char** argv) {
   try {
     if (app.got_subcommand("devices")) return zrak::cli::run_devices();
     if (render_cmd->parsed()) {
-      if (!render_size.empty() && !parse_size(render_size, render.width, render.height)) {
-        std::cerr << "zrak render: --size '" << render_size << "' is not WxH with sides 1.." << kMaxImageSide
+      if (!render_size.empty() && !zrak::parse_image_size(render_size, render.width, render.height)) {
+        std::cerr << "zrak render: --size '" << render_size << "' is not WxH with sides 1.." << zrak::kMaxImageSide
                   << " (e.g. 1024x768)\n";
         return 2;
       }
@@ -116,8 +98,8 @@ int main(int argc, char** argv) {
       return zrak::cli::run_render(render);
     }
     if (bart_cmd->parsed()) {
-      if (!bart_size.empty() && !parse_size(bart_size, bart.width, bart.height)) {
-        std::cerr << "zrak bart: --size '" << bart_size << "' is not WxH with sides 1.." << kMaxImageSide << "\n";
+      if (!bart_size.empty() && !zrak::parse_image_size(bart_size, bart.width, bart.height)) {
+        std::cerr << "zrak bart: --size '" << bart_size << "' is not WxH with sides 1.." << zrak::kMaxImageSide << "\n";
         return 2;
       }
       return zrak::cli::run_bart(bart);

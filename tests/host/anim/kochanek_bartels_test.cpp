@@ -88,7 +88,7 @@ TEST_CASE("a KB spline with tension, bias and uneven spacing gives the hand-comp
 
 TEST_CASE("a KB spline with tension, continuity and bias all non-zero gives the hand-computed values", "[anim][aff]") {
   // Keys (t, x): (0, 0), (1, 1) with T = 0.2, C = 0.5, B = 0.25, (3, 3) with T = 0.5, C = −0.5,
-  // B = 0.5, (6, 2). Kochanek & Bartels (1984), BART-AFF-FORMAT §5.2; the one segment, 1 → 2:
+  // B = 0.5, (6, 2). Kochanek & Bartels (1984), docs/bart-format.md "Animation"; the one segment, 1 → 2:
   //   outgoing at key 1: a = 2·(3−1)/(3−0) = 4/3,
   //     ½(1−T)(1+C)(1+B) = 0.4·1.5·1.25 = 0.75 on P1 − P0 = 1,
   //     ½(1−T)(1−C)(1−B) = 0.4·0.5·0.75 = 0.15 on Δ = 2:   D⁺ = 4/3 · (0.75 + 0.3) = 1.4

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "host/render/ray_sets.h"
+#include "host/accel/ray_sets.h"
 #include "host/scene/scene_json.h"
 #include "tests/support/temp_dir.h"
 

@@ -1,14 +1,14 @@
 // BART's AFF scenes: the two shipped scenes load with BART's published triangle counts and
-// the reference animation's camera and transforms (format doc §5.8); a hand-written scene with
-// nested animated transforms gives hand-computed instance matrices; bad input is an
-// InputError naming file and line.
+// the reference animation's camera and transforms (docs/bart-format.md, "Checks"); a
+// hand-written scene with nested animated transforms gives hand-computed instance matrices; bad
+// input is an InputError naming file and line.
 #include <catch2/catch.hpp>
 
 #include <filesystem>
 #include <fstream>
 #include <string>
 
-#include "host/scene/aff.h"
+#include "host/animated/aff.h"
 #include "tests/support/input_error.h"
 #include "tests/support/temp_dir.h"
 
@@ -73,7 +73,7 @@ int animation_index(const AffScene& aff, const std::string& name) {
   return -1;
 }
 
-// The camera at `frame`: eye, view direction, up (the reference's values, format doc §5.8).
+// The camera at `frame`: eye, view direction, up (the reference's values; docs/bart-format.md).
 void check_camera(const AffScene& aff, int frame, const Vec3& eye, const Vec3& dir, const Vec3& up) {
   INFO("frame " << frame);
   zrak::Scene scene = aff.scene;

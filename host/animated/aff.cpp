@@ -1,4 +1,4 @@
-#include "host/scene/aff.h"
+#include "host/animated/aff.h"
 
 #include <algorithm>
 #include <cmath>
@@ -15,6 +15,8 @@
 #include "host/core/file_io.h"
 #include "host/core/log.h"
 #include "host/scene/texture.h"
+#include "host/core/timing.h"
+#include "host/core/image_size.h"
 
 namespace zrak {
 namespace {
@@ -123,7 +125,7 @@ class Reader {
 };
 
 // BART's reference stores every real as a 32-bit float; key data rounded the same way
-// reproduces its curves to ~1e-8 (format doc §5.8).
+// reproduces its curves to ~1e-8 (docs/bart-format.md, "Checks").
 double as_float(double v) { return double(float(v)); }
 
 // --- Transforms ----------------------------------------------------------------------------
@@ -133,7 +135,8 @@ glm::dmat4 rotation(const DVec3& axis, double angle_radians) {
   return glm::rotate(glm::dmat4(1.0), angle_radians, axis);
 }
 
-// T · R · S, as `xs` and animated transforms compose (format doc §3.7, §5.5).
+// T · R · S, as `xs` and animated transforms compose (docs/bart-format.md, "Transforms",
+// "Animation").
 glm::dmat4 trs(const DVec3& t, const glm::dmat3& r, const DVec3& s) {
   glm::dmat4 m(r);
   m[0] *= s.x, m[1] *= s.y, m[2] *= s.z;
@@ -143,7 +146,8 @@ glm::dmat4 trs(const DVec3& t, const glm::dmat3& r, const DVec3& s) {
 
 // --- Materials -----------------------------------------------------------------------------
 
-// NFF/AFF material → DESIGN §5 (zrak has one colour, scalar coefficients, no material ambient):
+// NFF/AFF material → zrak's (docs/architecture.md, "Shading model": one colour, scalar
+// coefficients, no material ambient):
 //   colour C = diffuse RGB (`fm`) or r g b (`f`), times the mesh's texture when it has one;
 //     an `fm` with zero diffuse but some ambient (the kitchen's garden) takes the ambient RGB;
 //   kd = 1 for `fm` (the diffuse RGB already carries it), Kd for `f`;
@@ -305,8 +309,8 @@ void Parser::view(Reader& r) {
   r.expect("hither");
   const double hither = r.number("hither");
   r.expect("resolution");
-  const int width = int(r.count("resolution width", 1, 16384));
-  const int height = int(r.count("resolution height", 1, 16384));
+  const int width = int(r.count("resolution width", 1, kMaxImageSide));
+  const int height = int(r.count("resolution height", 1, kMaxImageSide));
 
   const DVec3 forward = at - from;
   if (glm::length(forward) == 0.0) r.fail("'at' equals 'from'");
@@ -683,12 +687,6 @@ void Parser::sphere(Reader& r) {
   (sub ? sub->spheres : out_.scene.spheres).push_back(s);
 }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 1.0;
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-
 // Checks braces, binds names to `k` blocks and derives the settings the file implies.
 void Parser::finish(const std::string& root) {
   if (blocks_.size() > 1)
@@ -713,7 +711,7 @@ void Parser::finish(const std::string& root) {
 
   out_.scene.source = root;
   out_.scene.camera = out_.view_camera;
-  out_.scene.settings.ambient = out_.ambient_light * float(median(ambient_ratios_));
+  out_.scene.settings.ambient = out_.ambient_light * float(ambient_ratios_.empty() ? 1.0 : median(ambient_ratios_));
 }
 
 }  // namespace
@@ -757,7 +755,7 @@ void AffScene::apply(double seconds, Scene& target) const {
     target.instances[size_t(t.instance)].world_from_object = glm::mat4(world[i]);
   }
 
-  // The camera looks down its local −z with +y up (format doc §5.6).
+  // The camera looks down its local −z with +y up (docs/bart-format.md, "Camera and lights").
   target.camera = view_camera;
   if (camera_animation >= 0) {
     const AffAnimation& a = animations[size_t(camera_animation)];

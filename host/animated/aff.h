@@ -1,4 +1,4 @@
-// BART's AFF animated scenes (shared/assets/BART-AFF-FORMAT.md; scenes/bart/): the loader and
+// BART's AFF animated scenes (docs/bart-format.md; scenes/bart/): the loader and
 // the animation it describes.
 //
 //   AffScene aff = load_aff("scenes/bart/kitchen/aff/kitchen.aff");
@@ -38,7 +38,7 @@ struct AffAnimation {
   std::vector<KbSpline> translation, scale;    // zero or one each
   std::vector<KbRotationSpline> rotation;      // zero or one
 
-  // T(t) · R(t) · S(t), a missing channel the identity (format doc §5.5).
+  // T(t) · R(t) · S(t), a missing channel the identity (docs/bart-format.md, "Animation").
   glm::dmat4 matrix(double seconds) const;
 };
 

@@ -1,4 +1,4 @@
-#include "host/render/ray_sets.h"
+#include "host/accel/ray_sets.h"
 
 #include <cmath>
 

@@ -1,14 +1,13 @@
-#include "host/scene/animated_scene.h"
+#include "host/animated/animated_scene.h"
 
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <filesystem>
 
-#include "host/accel/instances.h"
 #include "host/anim/character_import.h"
 #include "host/core/check.h"
-#include "host/scene/aff.h"
+#include "host/animated/aff.h"
 #include "host/scene/assimp_import.h"
 #include "host/scene/scene_file.h"
 #include "host/scene/scene_json.h"

@@ -1,0 +1,56 @@
+#include "demos/common/options.h"
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "demos/common/input.h"
+#include "host/core/check.h"
+#include "host/core/image_size.h"
+
+namespace zrak::demo {
+
+std::optional<int> parse_options(int argc, char** argv, const std::string& demo_name, Options& o) {
+  std::string footer = "\nControls (window; H shows them):\n";
+  for (const ControlHelp& row : control_help()) {
+    char line[160];
+    std::snprintf(line, sizeof line, "  %-16s %s\n", row.keys, row.action);
+    footer += line;
+  }
+  CLI::App app{"zrak-" + demo_name + " — an interactive zrak demo (a window, or --headless)"};
+  app.footer(footer);
+  app.add_option("--device", o.device, "Device index or name substring (default: ZRAK_DEVICE, then the first GPU)");
+  app.add_option("--size", o.size, "Render size WxH (default: the demo's)");
+  app.add_flag("--headless", o.headless, "No window: render --frames N to --out DIR");
+  app.add_option("--frames", o.frames, "Frames to render (headless: default 30; window: quit after N)")
+      ->check(CLI::Range(1, 10000000));
+  app.add_option("--out", o.out, "Directory for frames, frames.csv and screenshots (default out/" + demo_name + ")");
+  app.add_option("--script", o.script, "Scripted input (format: demos/common/script.h)");
+  app.add_option("--model", o.model, "robot: an MS3D or glTF character instead of RobotExpressive");
+  app.add_flag("--fps-log", o.fps_log, "Print the frame rate per frame (headless) or second (window; also OUT/frames.csv)");
+  app.add_option("--dt", o.dt, "Seconds between frames (headless default 1/30; window default: real time)")
+      ->check(CLI::Range(1e-6, 10.0));
+  app.add_option("--gl", o.gl, "Window OpenGL: auto (3.3 core, else 2.1), 3.3 or 2.1")
+      ->check(CLI::IsMember({"auto", "3.3", "2.1"}));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  if (o.out.empty()) o.out = "out/" + demo_name;
+  return std::nullopt;
+}
+
+void parse_size_option(const std::string& size, int& width, int& height) {
+  if (!parse_image_size(size, width, height))
+    throw Error("--size '" + size + "' is not WxH with sides 1.." + std::to_string(kMaxImageSide));
+}
+
+std::string frame_file(const std::string& dir, const char* stem, int frame) {
+  char name[64];
+  std::snprintf(name, sizeof name, "%s_%04d.png", stem, frame);
+  return (std::filesystem::path(dir) / name).string();
+}
+
+}  // namespace zrak::demo

@@ -1,0 +1,91 @@
+// Internal to host/accel: the surface area heuristic of the kd-tree builder
+// (kdtree_builder.cpp), one formula for the exact sweep (a float at a time) and the binned
+// planes (four F4 lanes at a time).
+//
+// Every number is computed as Bounds3::surface_area and the scalar code would compute it, in
+// the same order, so a cost comes out the same bit for bit in a lane as in a float.
+#pragma once
+
+#include <cstddef>
+
+#include "host/accel/kd_simd.h"
+#include "host/accel/kdtree.h"
+#include "host/core/math.h"
+
+namespace zrak::kd {
+
+// x in every lane of T (T = float or F4).
+template <typename T>
+T broadcast(float x);
+template <>
+inline float broadcast<float>(float x) {
+  return x;
+}
+template <>
+inline F4 broadcast<F4>(float x) {
+  return splat(x);
+}
+
+// The surface area of a box with extents (ex, ey, ez), as Bounds3::surface_area computes it
+// (T = float or F4, lane by lane).
+template <typename T>
+T area_of(T ex, T ey, T ez) {
+  return 2.0f * (ex * ey + ey * ez + ez * ex);
+}
+
+// SAH costs of the splits of one node: the node's extents and 1 / area computed once, and
+// the children's areas bit for bit as Bounds3::surface_area would give them.
+struct SahEval {
+  float lo[3], hi[3], ext[3];
+  float inv_area, traversal_cost, intersect_cost, empty_bonus;
+
+  SahEval(const Bounds3& box, const KdBuildOptions& opt)
+      : inv_area(1.0f / box.surface_area()),
+        traversal_cost(opt.traversal_cost),
+        intersect_cost(opt.intersect_cost),
+        empty_bonus(opt.empty_bonus) {
+    const Vec3 e = box.extent();
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = box.min[a];
+      hi[a] = box.max[a];
+      ext[a] = e[a];
+    }
+  }
+
+  // The probabilities that a ray through the node meets the child below and above a split
+  // at `pos` on `axis` (one split per lane): their areas over the node's. A child that
+  // would be empty (the plane outside the node) has no area.
+  template <typename T>
+  void child_probabilities(int axis, T pos, T& below, T& above) const {
+    const T lo_t = broadcast<T>(lo[axis]), hi_t = broadcast<T>(hi[axis]);
+    T eb[3] = {broadcast<T>(ext[0]), broadcast<T>(ext[1]), broadcast<T>(ext[2])};
+    T ea[3] = {eb[0], eb[1], eb[2]};
+    eb[axis] = pos - lo_t;
+    ea[axis] = hi_t - pos;
+    const T area_b = lo_t > pos ? T{} : area_of(eb[0], eb[1], eb[2]);
+    const T area_a = pos > hi_t ? T{} : area_of(ea[0], ea[1], ea[2]);
+    below = area_b * inv_area;
+    above = area_a * inv_area;
+  }
+
+  // The SAH cost of a split whose children are met with probabilities pb and pa and hold nb
+  // and na references; `empty` (bool, or an I4 mask) where a child holds none, which earns
+  // the empty bonus.
+  template <typename T, typename Mask>
+  T cost(T pb, T pa, T nb, T na, Mask empty) const {
+    const T bonus = empty ? broadcast<T>(empty_bonus) : T{};
+    return traversal_cost + intersect_cost * (1.0f - bonus) * (pb * nb + pa * na);
+  }
+
+  // The cost of the split at `pos` with the planar references below (nb + planar, na) and
+  // above (nb, na + planar); the children's areas are computed once.
+  void planar_pair(int axis, float pos, size_t nb, size_t na, size_t planar, float& below, float& above) const {
+    float pb, pa;
+    child_probabilities(axis, pos, pb, pa);
+    const size_t nb1 = nb + planar, na2 = na + planar;
+    below = cost(pb, pa, static_cast<float>(nb1), static_cast<float>(na), nb1 == 0 || na == 0);
+    above = cost(pb, pa, static_cast<float>(nb), static_cast<float>(na2), nb == 0 || na2 == 0);
+  }
+};
+
+}  // namespace zrak::kd
