@@ -220,17 +220,32 @@ class Builder {
       for (int i = 0; i <= nbins; ++i)
         plane_at[a][i] = box.min[a] + (box.max[a] - box.min[a]) * static_cast<float>(i) / static_cast<float>(nbins);
     const int last = nbins - 1;
+    // Lanes within 1e-3 of a bin of an inner plane (1 … nbins-1), far more than rounding.
+    const F4 inner_lo = splat(0.5f), inner_hi = splat(static_cast<float>(nbins) - 0.5f), half = splat(0.5f);
+    const auto near_plane = [&](F4 u) {
+      const F4 nearest = __builtin_convertvector(__builtin_convertvector(u + half, I4), F4);
+      const F4 d = u - nearest;
+      return (u > inner_lo) & (u < inner_hi) & (d < splat(1e-3f)) & (d > splat(-1e-3f));
+    };
     for (size_t k = 0; k < n; ++k) {
       const float* p = &refs[k].box.min.x;
       F4 v0, v1;
       std::memcpy(&v0, p, sizeof v0);
       std::memcpy(&v1, p + 2, sizeof v1);
-      F4 t0 = (v0 - off0) * sc0, t1 = (v1 - off1) * sc1;
-      t0 = t0 < zero ? zero : t0;
-      t1 = t1 < zero ? zero : t1;
+      const F4 u0 = (v0 - off0) * sc0, u1 = (v1 - off1) * sc1;  // in bins; plane i at i
+      F4 t0 = u0 < zero ? zero : u0, t1 = u1 < zero ? zero : u1;
       t0 = top < t0 ? top : t0;
       t1 = top < t1 ? top : t1;
       const I4 b0 = __builtin_convertvector(t0, I4), b1 = __builtin_convertvector(t1, I4);
+      // Only a face within rounding of an inner plane can land in the wrong bin (one on the
+      // node's own faces, as every clipped reference has, lands right): most references
+      // take their bins as they are, the few near a plane are corrected below.
+      const I4 near = (near_plane(u0) | near_plane(u1));
+      if (!(near[0] | near[1] | near[2] | near[3])) {
+        ++starts[0][b0[0]], ++starts[1][b0[1]], ++starts[2][b0[2]];
+        ++ends[0][b1[1]], ++ends[1][b1[2]], ++ends[2][b1[3]];
+        continue;
+      }
       const int first[3] = {b0[0], b0[1], b0[2]}, end[3] = {b1[1], b1[2], b1[3]};
       for (int a = 0; a < 3; ++a) {
         const float lo = p[a], hi = p[3 + a];

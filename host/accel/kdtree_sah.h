@@ -26,13 +26,6 @@ inline F4 broadcast<F4>(float x) {
   return splat(x);
 }
 
-// The surface area of a box with extents (ex, ey, ez), as Bounds3::surface_area computes it
-// (T = float or F4, lane by lane).
-template <typename T>
-T area_of(T ex, T ey, T ez) {
-  return 2.0f * (ex * ey + ey * ez + ez * ex);
-}
-
 // SAH costs of the splits of one node: the node's extents and 1 / area computed once, and
 // the children's areas bit for bit as Bounds3::surface_area would give them.
 struct SahEval {
@@ -62,8 +55,8 @@ struct SahEval {
     T ea[3] = {eb[0], eb[1], eb[2]};
     eb[axis] = pos - lo_t;
     ea[axis] = hi_t - pos;
-    const T area_b = lo_t > pos ? T{} : area_of(eb[0], eb[1], eb[2]);
-    const T area_a = pos > hi_t ? T{} : area_of(ea[0], ea[1], ea[2]);
+    const T area_b = lo_t > pos ? T{} : box_area(eb[0], eb[1], eb[2]);
+    const T area_a = pos > hi_t ? T{} : box_area(ea[0], ea[1], ea[2]);
     below = area_b * inv_area;
     above = area_a * inv_area;
   }

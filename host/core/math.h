@@ -17,6 +17,13 @@ using Mat4 = glm::mat4;
 
 constexpr float kInfinity = std::numeric_limits<float>::infinity();
 
+// The surface area of a box with extents (ex, ey, ez): T = float, double, or a vector of
+// floats lane by lane (the kd-tree builder's SAH uses it on four planes at once).
+template <typename T>
+T box_area(T ex, T ey, T ez) {
+  return 2.0f * (ex * ey + ey * ez + ez * ex);
+}
+
 struct Bounds3 {
   Vec3 min{kInfinity};
   Vec3 max{-kInfinity};
@@ -35,7 +42,7 @@ struct Bounds3 {
   float surface_area() const {
     if (empty()) return 0.0f;
     const Vec3 e = extent();
-    return 2.0f * (e.x * e.y + e.y * e.z + e.z * e.x);
+    return box_area(e.x, e.y, e.z);
   }
   int longest_axis() const {
     const Vec3 e = extent();

@@ -163,4 +163,29 @@ DevShading flatten_shading(const std::vector<SceneGeometry>& geometry) {
   return out;
 }
 
+DevFrame flatten_frame(const RenderSettings& settings, const PinholeCamera& camera, zk_u32 light_count,
+                       zk_u32 instance_count, float ray_epsilon) {
+  DevFrame frame{};
+  frame.eye = f4(camera.eye);
+  frame.forward = f4(camera.forward);
+  frame.right = f4(camera.right);
+  frame.up = f4(camera.up);
+  frame.ambient = f4(settings.ambient);
+  frame.background = f4(settings.background);
+  frame.width = static_cast<zk_u32>(settings.width);
+  frame.height = static_cast<zk_u32>(settings.height);
+  frame.spp = static_cast<zk_u32>(settings.samples_per_pixel);
+  frame.seed = settings.seed;
+  frame.light_count = light_count;
+  frame.area_samples = static_cast<zk_u32>(std::max(1, settings.area_light_samples));
+  frame.instance_count = instance_count;
+  frame.ray_epsilon = ray_epsilon;
+  frame.max_depth = static_cast<zk_u32>(std::max(0, settings.max_depth));
+  frame.glossy_samples = static_cast<zk_u32>(std::max(1, settings.glossy_samples));
+  frame.min_weight = settings.min_weight;
+  frame.first_sample = static_cast<zk_u32>(std::max(0, settings.first_sample));
+  frame.jitter = settings.jitter || settings.samples_per_pixel > 1 || settings.first_sample > 0 ? 1u : 0u;
+  return frame;
+}
+
 }  // namespace zrak

@@ -8,6 +8,7 @@
 
 #include "host/accel/instances.h"
 #include "host/accel/kdtree.h"
+#include "host/accel/ray_sets.h"
 #include "host/scene/mesh.h"
 #include "host/scene/scene.h"
 #include "host/scene/scene_geometry.h"
@@ -66,5 +67,11 @@ struct DevShading {
   std::vector<zk_u32> prim_material;      // per primitive: index into the materials
 };
 DevShading flatten_shading(const std::vector<SceneGeometry>& geometry);
+
+// What a frame's stages share: the camera's image plane, the settings (samples at least 1,
+// depth at least 0; jittered whenever a pixel has more than one sample or a progressive
+// frame starts past sample 0), the scene's light and instance counts and its ray epsilon.
+DevFrame flatten_frame(const RenderSettings& settings, const PinholeCamera& camera, zk_u32 light_count,
+                       zk_u32 instance_count, float ray_epsilon);
 
 }  // namespace zrak

@@ -14,8 +14,6 @@ namespace {
 // Camera rays per batch at most; fewer when the shadow queue would not fit the budget.
 constexpr size_t kMaxBatchRays = size_t(1) << 18;  // a 1024² frame in 4 batches: a moving progress bar
 
-zk_f4 f4(const Vec3& v, float w = 0.0f) { return {v.x, v.y, v.z, w}; }
-
 // Pixel indices in tile order: tiles row by row, pixels row by row inside a tile.
 std::vector<zk_u32> tile_order(int width, int height, int tile) {
   std::vector<zk_u32> order;
@@ -181,28 +179,9 @@ std::vector<float> Renderer::render(const RenderSettings& settings, RenderStats*
   if (pixels * spp >= (size_t(1) << 32)) throw Error("an image of " + std::to_string(pixels) + " pixels × " +
                                                      std::to_string(spp) + " samples is more rays than one frame numbers");
 
-  const PinholeCamera pin = pinhole_from(camera_, width, height);
-  DevFrame frame{};
-  frame.eye = f4(pin.eye);
-  frame.forward = f4(pin.forward);
-  frame.right = f4(pin.right);
-  frame.up = f4(pin.up);
-  frame.ambient = f4(settings.ambient);
-  frame.background = f4(settings.background);
-  frame.width = static_cast<zk_u32>(width);
-  frame.height = static_cast<zk_u32>(height);
-  frame.spp = static_cast<zk_u32>(spp);
-  frame.seed = settings.seed;
-  frame.light_count = static_cast<zk_u32>(light_records_.size());
-  frame.area_samples = static_cast<zk_u32>(std::max(1, settings.area_light_samples));
-  frame.instance_count = static_cast<zk_u32>(tracer_.instances().size());
-  frame.ray_epsilon = ray_epsilon_;
-
-  frame.max_depth = static_cast<zk_u32>(std::max(0, settings.max_depth));
-  frame.glossy_samples = static_cast<zk_u32>(std::max(1, settings.glossy_samples));
-  frame.min_weight = settings.min_weight;
-  frame.first_sample = static_cast<zk_u32>(std::max(0, settings.first_sample));
-  frame.jitter = settings.jitter || spp > 1 || settings.first_sample > 0 ? 1u : 0u;
+  const DevFrame frame = flatten_frame(settings, pinhole_from(camera_, width, height),
+                                       static_cast<zk_u32>(light_records_.size()),
+                                       static_cast<zk_u32>(tracer_.instances().size()), ray_epsilon_);
 
   // Shadow rays a path ray may spawn: one per point light, its samples per area light.
   FrameWork work;
