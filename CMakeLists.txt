@@ -27,6 +27,7 @@ find_package(assimp REQUIRED)
 # paths and tool binaries that a plain libopenimageio-dev install does not have.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+find_package(PNG REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 # Embree 3 is the reference the tests check traversal against (and `zrak bench` compares

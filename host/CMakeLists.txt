@@ -19,7 +19,14 @@ add_library(zrak_core STATIC
   core/image_io.cpp
 )
 target_include_directories(zrak_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(zrak_core PUBLIC glm::glm PkgConfig::OIIO Threads::Threads)
+target_link_libraries(zrak_core PUBLIC glm::glm Threads::Threads PRIVATE PNG::PNG ${CMAKE_DL_LIBS})
+# OpenImageIO as a module image_io.cpp loads on first use (core/oiio_module.cpp says why):
+# linked into the programs, its 260 libraries cost every process 0.4 s of dynamic loading.
+add_library(zrak_oiio MODULE core/oiio_module.cpp)
+target_include_directories(zrak_oiio PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(zrak_oiio PRIVATE PkgConfig::OIIO)
+add_dependencies(zrak_core zrak_oiio)
+target_compile_definitions(zrak_core PRIVATE ZRAK_OIIO_MODULE_PATH="$<TARGET_FILE:zrak_oiio>")
 
 add_library(zrak_scene STATIC
   scene/mesh.cpp

@@ -23,6 +23,7 @@
 #include "lib/rng.cl"
 #include "lib/accumulate.cl"
 
+#include "stages/reorder_rays.cl"
 #include "stages/intersect_closest.cl"
 #include "stages/intersect_any.cl"
 #include "stages/generate_camera_rays.cl"

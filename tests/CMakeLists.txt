@@ -9,9 +9,12 @@ set(ZRAK_TEST_DEFS
 
 file(GLOB_RECURSE ZRAK_HOST_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/host/*_test.cpp)
 add_executable(zrak_host_tests support/catch_main.cpp support/test_meshes.cpp ${ZRAK_HOST_TEST_SOURCES})
-target_link_libraries(zrak_host_tests PRIVATE zrak_animated zrak_device zrak_accel Catch2::Catch2)
+target_link_libraries(zrak_host_tests PRIVATE zrak_animated zrak_device zrak_accel Catch2::Catch2
+  PkgConfig::OIIO)  # image_io_test reads back what zrak wrote with OpenImageIO itself
 # The demos' key mapping and scripts: no OpenCL, no GL.
 target_link_libraries(zrak_host_tests PRIVATE zrak_demo_input)
+# The thesis's FPS table `zrak bench --demos` prints beside its own (tests/host/tools/).
+target_link_libraries(zrak_host_tests PRIVATE zrak_thesis_fps)
 target_include_directories(zrak_host_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(zrak_host_tests PRIVATE ${ZRAK_TEST_DEFS})
 # --warn NoTests: a CTest entry whose name matches no test case fails instead of passing

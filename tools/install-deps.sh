@@ -8,7 +8,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build ccache pkg-config
   pocl-opencl-icd ocl-icd-opencl-dev opencl-headers clinfo
-  libassimp-dev libglm-dev libopenimageio-dev nlohmann-json3-dev
+  libassimp-dev libglm-dev libopenimageio-dev libpng-dev nlohmann-json3-dev
   catch2 libcli11-dev libembree-dev
   libglfw3-dev libimgui-dev
   xvfb xauth libgl1-mesa-dri libglx-mesa0 openimageio-tools fonts-dejavu-core

@@ -3,7 +3,7 @@
 // set_camera / set_lights → renderer.render(settings).
 //
 //   zrak-terrain [--device N|name] [--size WxH] [--frames N] [--out DIR] [--script FILE]
-//                [--fps-log] [--dt S] [--gl auto|3.3|2.1]
+//                [--fps-log] [--dt S] [--gl auto|3.3|2.1] [--progressive N]
 //   zrak-terrain --headless --frames 30 --out out/terrain      # no display needed
 //   zrak-robot --model scenes/characters/dwarf/dwarf1.ms3d
 //
@@ -16,10 +16,16 @@
 // OUT/screenshot_NNNN.png (the rendered image) and OUT/window_NNNN.png (the window's pixels).
 // Without a display the window mode fails with one message suggesting --headless.
 //
+// Progressive refinement (on in the window, --progressive 0 turns it off; the panel's
+// "progressive" too): while the camera, the animation (Space pauses it), the lights and the
+// settings stay still, each frame adds its samples to the image so far and the panel shows
+// the count; any change starts again from one frame's samples (Renderer::accumulate).
+//
 // Headless: renders --frames N (default 30) with time advancing --dt S per frame (default
 // 1/30 s), applying --script events (demos/common/script.h), writes OUT/frame_NNNN.png and
-// OUT/frames.csv (frame, time, update ms, render ms, ms per stage, rays, Mrays/s) and prints
-// the frame rate. --fps-log prints a line per frame (headless) or per second (window, which
+// OUT/frames.csv (frame, time, update ms, render ms, ms per stage, rays, Mrays/s, samples) and
+// prints the frame rate. Headless frames are rendered from scratch unless --progressive N: then
+// each frame is N accumulated passes, and frames accumulate on while nothing changes. --fps-log prints a line per frame (headless) or per second (window, which
 // then also writes OUT/frames.csv). OUT defaults to out/<demo>.
 //
 // The pieces: options.h (the command line), session.h (the demo, the renderer and one frame),

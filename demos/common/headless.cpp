@@ -25,6 +25,9 @@ int run_headless(const Options& o, const std::string& demo_name) {
   std::printf("zrak-%s: %s\n  device: %s\n  %d frames at %dx%d, %.4f s apart, into %s\n", demo_name.c_str(),
               session.demo().description().c_str(), session.cl().device().summary().c_str(), frames, s.width,
               s.height, dt, o.out.c_str());
+  if (session.controls().progressive)
+    std::printf("  progressive refinement: %d pass%s of %d spp per frame, accumulated while nothing changes\n",
+                std::max(1, o.progressive), o.progressive > 1 ? "es" : "", s.samples_per_pixel);
   std::fflush(stdout);
   double update_total = 0.0, render_total = 0.0;
   int done = 0;
@@ -40,9 +43,10 @@ int run_headless(const Options& o, const std::string& demo_name) {
     render_total += session.render_ms();
     ++done;
     if (o.fps_log)
-      std::printf("  frame %4d: update %.2f ms, render %.2f ms (%.2f FPS), %.2f Mrays/s\n", f, session.update_ms(),
-                  session.render_ms(), 1e3 / std::max(1e-6, session.update_ms() + session.render_ms()),
-                  session.mrays_per_s());
+      std::printf("  frame %4d: update %.2f ms, render %.2f ms (%.2f FPS), %.2f Mrays/s, %d spp\n", f,
+                  session.update_ms(), session.render_ms(),
+                  1e3 / std::max(1e-6, session.update_ms() + session.render_ms()), session.mrays_per_s(),
+                  session.samples());
     if (r.quit) break;
   }
   csv.close();
@@ -50,6 +54,9 @@ int run_headless(const Options& o, const std::string& demo_name) {
   const double wall = ms_since(start);
   std::printf("  %d frames in %.2f s (with PNG writes): update %.2f ms + render %.2f ms per frame = %.2f FPS\n", done,
               wall / 1e3, update_total / done, render_total / done, 1e3 * done / std::max(1e-6, update_total + render_total));
+  if (session.controls().progressive)
+    std::printf("  progressive refinement: %d sample%s per pixel in the last frame\n", session.samples(),
+                session.samples() == 1 ? "" : "s");
   std::printf("  wrote %s and %d frame_NNNN.png\n", csv_path.c_str(), done);
   return 0;
 }

@@ -86,6 +86,7 @@ struct Controls {
   bool help = false;
   bool cycle_clips = false;
   bool paused = false;              // the animation's clock stands still (DemoInput::dt 0)
+  bool progressive = false;         // progressive refinement (Session::frame, Renderer::accumulate)
   RenderSettings settings;
 };
 

@@ -25,6 +25,11 @@ std::optional<int> parse_options(int argc, char** argv, const std::string& demo_
   app.add_flag("--headless", o.headless, "No window: render --frames N to --out DIR");
   app.add_option("--frames", o.frames, "Frames to render (headless: default 30; window: quit after N)")
       ->check(CLI::Range(1, 10000000));
+  app.add_option("--progressive", o.progressive,
+                 "Progressive refinement: while nothing changes (camera, animation, lights, settings) each frame adds "
+                 "N passes of its samples to the image so far; any change starts again. 0: off (default: 1 in the "
+                 "window, 0 headless; pause the animation with Space, or a script's `key Space`, to hold it still)")
+      ->check(CLI::Range(0, 65536));
   app.add_option("--out", o.out, "Directory for frames, frames.csv and screenshots (default out/" + demo_name + ")");
   app.add_option("--script", o.script, "Scripted input (format: demos/common/script.h)");
   app.add_option("--model", o.model, "robot: an MS3D or glTF character instead of RobotExpressive");

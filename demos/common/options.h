@@ -11,6 +11,7 @@ struct Options {
   std::string device, size, out, script, model, gl = "auto";
   bool headless = false, fps_log = false;
   int frames = 0;  // 0: headless 30, window until closed
+  int progressive = -1;  // passes per frame of progressive refinement; 0: off; −1: window 1, headless 0
   double dt = 0.0; // 0: headless 1/30 s, window real time
 };
 

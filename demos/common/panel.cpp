@@ -24,6 +24,11 @@ void draw_status(Session& s, const std::string& demo_name, const std::string& gl
   ImGui::Text("%.2f Mrays/s   %dx%d", s.mrays_per_s(), s.image_width(), s.image_height());
   const RenderStats& st = s.stats();
   ImGui::Text("rays: %zu camera, %zu secondary, %zu shadow", st.camera_rays, st.secondary_rays, st.shadow_rays);
+  // Progressive refinement restarts on any change: pause the animation (Space) and hold
+  // still to let it converge.
+  ImGui::Checkbox("progressive refinement", &s.controls().progressive);
+  ImGui::SameLine(0.0f, ImGui::GetFontSize() * 1.5f);
+  ImGui::Text("samples: %d", s.samples());
   if (ImGui::CollapsingHeader("ms per stage", ImGuiTreeNodeFlags_DefaultOpen) && ImGui::BeginTable("stages", 2)) {
     for (int i = 0; i < kStageCount; ++i) {
       ImGui::TableNextRow();
@@ -65,7 +70,7 @@ void draw_render_settings(Controls& c) {
     if (kTileSizes[i] <= rs.tile_size) tile = static_cast<int>(i);
   const char* tiles[] = {"8", "16", "32", "64", "128", "256", "512", "1024"};
   if (ImGui::Combo("tile size (Tab)", &tile, tiles, IM_ARRAYSIZE(tiles))) rs.tile_size = kTileSizes[tile];
-  ImGui::Checkbox("jitter 1 spp", &rs.jitter);
+  ImGui::Checkbox("jitter 1 spp", &rs.jitter);  // progressive refinement jitters every sample anyway
   int seed = static_cast<int>(rs.seed);
   if (ImGui::InputInt("seed", &seed)) rs.seed = static_cast<uint32_t>(std::max(0, seed));
   ImGui::SliderFloat("min weight", &rs.min_weight, 0.0f, 0.1f, "%.4f", ImGuiSliderFlags_Logarithmic);

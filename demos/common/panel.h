@@ -1,5 +1,6 @@
 // The window's Dear ImGui overlay: the rendered frame letterboxed behind everything, the
-// "zrak" panel (frame rate, rays, ms per stage, the settings) and the key help (H).
+// "zrak" panel (frame rate, rays, progressive refinement and its samples, ms per stage, the
+// settings) and the key help (H).
 #pragma once
 
 #include <string>

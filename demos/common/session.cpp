@@ -9,6 +9,24 @@
 
 namespace zrak::demo {
 
+namespace {
+
+// A progressive frame's passes as one frame: rays and device time add up.
+void add_pass(RenderStats& total, const RenderStats& pass) {
+  for (int s = 0; s < kStageCount; ++s) total.stage_ms[s] += pass.stage_ms[s];
+  total.camera_rays += pass.camera_rays;
+  total.secondary_rays += pass.secondary_rays;
+  total.shadow_rays += pass.shadow_rays;
+  total.max_depth_reached = std::max(total.max_depth_reached, pass.max_depth_reached);
+  total.batches += pass.batches;
+  total.shade_chunks += pass.shade_chunks;
+  total.queue_bytes = pass.queue_bytes;
+  total.queue_capacity = pass.queue_capacity;
+  total.total_ms += pass.total_ms;
+}
+
+}  // namespace
+
 Session::Session(const Options& o, const std::string& demo_name) : options_(o) {
   demo_ = make_demo(demo_name, o.model);
   scene_ = demo_->build();
@@ -39,6 +57,10 @@ Session::Session(const Options& o, const std::string& demo_name) : options_(o) {
       break;
     }
   if (!o.script.empty()) script_ = load_script(o.script);
+  // On in the window, where a still view should sharpen; off headless, whose frame rates are
+  // measurements of one frame's work, unless asked for.
+  controls_.progressive = o.progressive > 0 || (o.progressive < 0 && !o.headless);
+  passes_ = std::max(1, o.progressive);
 
   cl_ = std::make_unique<ClContext>(select_device(o.device));
   renderer_ = std::make_unique<Renderer>(*cl_, scene_.scene);
@@ -97,9 +119,23 @@ FrameResult Session::frame(int f, double dt, std::vector<std::pair<Key, bool>> p
     update_ms_ = ms_since(t0);
     const Clock::time_point t1 = Clock::now();
     RenderStats stats;
-    std::vector<float> rgb = renderer_->render(controls_.settings, &stats);
+    std::vector<float> rgb;
+    int samples = controls_.settings.samples_per_pixel;
+    if (controls_.progressive) {
+      // The renderer restarts by itself when the camera, the lights, the instances (the
+      // animation) or a setting changed: set_* above were given this frame's.
+      for (int pass = 0; pass < passes_; ++pass) {
+        RenderStats one;
+        rgb = renderer_->accumulate(controls_.settings, &one);
+        add_pass(stats, one);
+      }
+      samples = renderer_->accumulated_samples();
+    } else {
+      rgb = renderer_->render(controls_.settings, &stats);
+    }
     render_ms_ = ms_since(t1);
     stats_ = stats;
+    samples_ = samples;
     image_ = std::move(rgb);
     image_w_ = controls_.settings.width;
     image_h_ = controls_.settings.height;
@@ -114,7 +150,7 @@ FrameResult Session::frame(int f, double dt, std::vector<std::pair<Key, bool>> p
 void Session::write_csv_header(std::ostream& out) const {
   out << "frame,time_s,update_ms,render_ms";
   for (int s = 0; s < kStageCount; ++s) out << ',' << stage_name(static_cast<Stage>(s)) << "_ms";
-  out << ",camera_rays,secondary_rays,shadow_rays,mrays_per_s\n";
+  out << ",camera_rays,secondary_rays,shadow_rays,mrays_per_s,samples\n";
 }
 
 void Session::write_csv_row(std::ostream& out, int f, double t) const {
@@ -125,8 +161,8 @@ void Session::write_csv_row(std::ostream& out, int f, double t) const {
     std::snprintf(buf, sizeof buf, ",%.3f", stats_.stage_ms[s]);
     out << buf;
   }
-  std::snprintf(buf, sizeof buf, ",%zu,%zu,%zu,%.3f\n", stats_.camera_rays, stats_.secondary_rays,
-                stats_.shadow_rays, mrays_per_s());
+  std::snprintf(buf, sizeof buf, ",%zu,%zu,%zu,%.3f,%d\n", stats_.camera_rays, stats_.secondary_rays,
+                stats_.shadow_rays, mrays_per_s(), samples_);
   out << buf;
 }
 

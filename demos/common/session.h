@@ -1,7 +1,9 @@
 // One demo run, shared by the window and the headless run: the demo and its scene, the
 // device and renderer, the user's controls and the script, and the frame loop's one step
 //   input → demo->update(t, input, scene) → renderer.set_instances / set_camera /
-//   set_lights → renderer.render(settings).
+//   set_lights → renderer.render(settings), or under progressive refinement
+//   renderer.accumulate(settings) (--progressive N times), which adds the frame's samples to
+//   the image so far while nothing that changes the image changed (Renderer::accumulate).
 #pragma once
 
 #include <memory>
@@ -42,14 +44,19 @@ class Session {
   double update_ms() const { return update_ms_; }
   double render_ms() const { return render_ms_; }
   double mrays_per_s() const;
+  // Samples per pixel in image(): the frame's, or under progressive refinement every one
+  // accumulated since the last change.
+  int samples() const { return samples_; }
 
   // Frame f, dt seconds after the previous one (the animation's clock advances by dt unless
   // paused). `presses`: keys pressed this frame (with Shift held or not); `held`: what is
   // down now. A frame that throws is rethrown when `rethrow`, else reported in the result
-  // (the last good image stays).
+  // (the last good image stays). Under progressive refinement (controls().progressive) the
+  // frame is --progressive N passes (at least one) of Renderer::accumulate; stats() and
+  // render_ms() are theirs together.
   FrameResult frame(int f, double dt, std::vector<std::pair<Key, bool>> presses, HeldInput held, bool rethrow);
 
-  // OUT/frames.csv: frame, time, update ms, render ms, ms per stage, rays, Mrays/s.
+  // OUT/frames.csv: frame, time, update ms, render ms, ms per stage, rays, Mrays/s, samples.
   void write_csv_header(std::ostream& out) const;
   void write_csv_row(std::ostream& out, int f, double t) const;
 
@@ -66,6 +73,8 @@ class Session {
   std::vector<float> image_;
   int image_w_ = 0, image_h_ = 0;
   RenderStats stats_;
+  int passes_ = 1;  // accumulate() calls per frame under progressive refinement
+  int samples_ = 0;
   double update_ms_ = 0.0, render_ms_ = 0.0;
   double time_ = 0.0;
 };

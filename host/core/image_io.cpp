@@ -6,12 +6,17 @@
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
+#include <mutex>
+#include <type_traits>
 
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
+#include <dlfcn.h>
+#include <png.h>
+#include <unistd.h>
 
 #include "host/core/check.h"
 #include "host/core/file_io.h"
+#include "host/core/oiio_module.h"
 
 namespace zrak {
 namespace {
@@ -33,11 +38,73 @@ float linear_to_srgb(float c) {
   return c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
 }
 
-// OIIO keeps its message per object, with a global fallback for failures before one exists.
-std::string oiio_error(const std::string& own) {
-  const std::string global = OIIO::geterror();
-  if (!own.empty()) return own;
-  return global.empty() ? "unknown OpenImageIO error" : global;
+// --- OpenImageIO, loaded on first use (host/core/oiio_module.cpp says why) ---------------
+
+struct OiioModule {
+  decltype(&zrak_oiio_write) write = nullptr;
+  decltype(&zrak_oiio_read) read = nullptr;
+  decltype(&zrak_oiio_read_memory) read_memory = nullptr;
+  decltype(&zrak_oiio_free) free = nullptr;
+  decltype(&zrak_oiio_render_text) render_text = nullptr;
+};
+
+// Where libzrak_oiio.so is: $ZRAK_OIIO_MODULE, else where the build put it, else beside the
+// executable.
+std::vector<std::string> module_candidates() {
+  std::vector<std::string> paths;
+  if (const char* env = std::getenv("ZRAK_OIIO_MODULE"); env && *env) paths.push_back(env);
+  paths.push_back(ZRAK_OIIO_MODULE_PATH);
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) paths.push_back((exe.parent_path() / fs::path(ZRAK_OIIO_MODULE_PATH).filename()).string());
+  return paths;
+}
+
+const OiioModule& oiio() {
+  static OiioModule module;
+  static std::string failure;
+  static std::once_flag once;
+  std::call_once(once, [] {
+    void* handle = nullptr;
+    std::string tried;
+    for (const std::string& path : module_candidates()) {
+      handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+      if (handle) break;
+      tried += "\n  " + std::string(dlerror());
+    }
+    if (!handle) {
+      failure = "image formats other than PNG need zrak's OpenImageIO module, which did not load:" + tried +
+                "\n  (rebuild zrak, or set ZRAK_OIIO_MODULE to libzrak_oiio.so)";
+      return;
+    }
+    auto get = [&](auto& fn, const char* name) {
+      fn = reinterpret_cast<std::remove_reference_t<decltype(fn)>>(dlsym(handle, name));
+      if (!fn && failure.empty()) failure = std::string("the OpenImageIO module lacks ") + name;
+    };
+    get(module.write, "zrak_oiio_write");
+    get(module.read, "zrak_oiio_read");
+    get(module.read_memory, "zrak_oiio_read_memory");
+    get(module.free, "zrak_oiio_free");
+    get(module.render_text, "zrak_oiio_render_text");
+  });
+  if (!failure.empty()) throw Error(failure);
+  return module;
+}
+
+constexpr size_t kMessageSize = 1024;
+
+// PNG, the format renders are written in most, through libpng itself: no OpenImageIO to load.
+// 8-bit RGB with an sRGB chunk, as OpenImageIO writes it. Returns libpng's message or "".
+std::string write_png(const std::string& path, int width, int height, const std::vector<uint8_t>& srgb) {
+  png_image image{};
+  image.version = PNG_IMAGE_VERSION;
+  image.width = static_cast<png_uint_32>(width);
+  image.height = static_cast<png_uint_32>(height);
+  image.format = PNG_FORMAT_RGB;
+  if (png_image_write_to_file(&image, path.c_str(), 0, srgb.data(), 0, nullptr)) return "";
+  const std::string why = image.message[0] ? image.message : "libpng failed";
+  png_image_free(&image);
+  return why;
 }
 
 }  // namespace
@@ -70,65 +137,70 @@ void write_image(const std::string& path, int width, int height, const std::vect
   // temporary_path_for keeps the extension last, so OIIO picks the writer from it.
   const std::string ext = lower(target.extension().string());
   const std::string tmp = temporary_path_for(path);
-
-  auto out = OIIO::ImageOutput::create(tmp);
-  if (!out) {
-    OIIO::geterror();  // its message names the temporary file; ours names the user's
-    throw Error(path + ": cannot write: no image format for the extension '" + ext + "'");
-  }
-
   const bool as_float = is_float_format(ext);
-  OIIO::ImageSpec spec(width, height, 3, as_float ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
-  spec.attribute("oiio:ColorSpace", as_float ? "Linear" : "sRGB");
-
   std::vector<uint8_t> srgb;
-  const void* pixels = rgb.data();
   if (!as_float) {
     srgb.resize(rgb.size());
     std::transform(rgb.begin(), rgb.end(), srgb.begin(), encode_srgb8);
-    pixels = srgb.data();
   }
-
-  const bool ok = out->open(tmp, spec) && out->write_image(spec.format, pixels) && out->close();
-  if (!ok) {
-    const std::string why = oiio_error(out->geterror());
-    out.reset();  // closes the file before it is removed
+  std::string why;
+  if (ext == ".png") {
+    why = write_png(tmp, width, height, srgb);
+  } else {
+    const OiioModule& m = oiio();
+    char message[kMessageSize] = "";
+    if (!m.write(tmp.c_str(), width, height, as_float ? 1 : 0, as_float ? static_cast<const void*>(rgb.data())
+                                                                           : static_cast<const void*>(srgb.data()),
+                 message, sizeof message)) {
+      why = message;
+      if (why == "no image format for this extension") {
+        std::remove(tmp.c_str());
+        throw Error(path + ": cannot write: no image format for the extension '" + ext + "'");
+      }
+    }
+  }
+  if (!why.empty()) {
     std::remove(tmp.c_str());
     throw Error(path + ": cannot write image: " + why);
   }
-  out.reset();
   commit_temporary(tmp, path);
+}
+
+bool render_text(std::vector<float>& rgb, int width, int height, const std::vector<TextLabel>& labels,
+                 const std::string& font, std::string* why) {
+  ZK_ASSERT(rgb.size() == size_t(width) * size_t(height) * 3, "render_text: pixels for another size");
+  std::vector<ZrakOiioText> texts;
+  for (const TextLabel& l : labels)
+    texts.push_back({l.x, l.y, l.size, l.text.c_str(), {l.colour[0], l.colour[1], l.colour[2]}});
+  char message[kMessageSize] = "";
+  if (oiio().render_text(rgb.data(), width, height, texts.data(), static_cast<int>(texts.size()), font.c_str(),
+                         message, sizeof message))
+    return true;
+  if (why) *why = message;
+  return false;
 }
 
 namespace {
 
-// The pixels of an opened image as linear float RGB; `label` names it in errors.
-std::vector<float> read_rgb(OIIO::ImageInput& in, const std::string& label, int& width,
-                            int& height) {
-  const OIIO::ImageSpec& spec = in.spec();
-  const int nc = spec.nchannels;
-  if (spec.width <= 0 || spec.height <= 0 || nc <= 0)
-    throw InputError(label, "image has no pixels");
-
-  std::vector<float> all(size_t(spec.width) * size_t(spec.height) * size_t(nc));
-  if (!in.read_image(0, 0, 0, nc, OIIO::TypeDesc::FLOAT, all.data()))
-    throw InputError(label, "cannot read image: " + oiio_error(in.geterror()));
-
+// An image the module read (any channels, float) as linear float RGB; `label` names it in
+// errors. The module's pixels are freed however this ends.
+std::vector<float> to_linear_rgb(const ZrakOiioImage& image, int& width, int& height) {
+  const OiioModule& m = oiio();
+  std::unique_ptr<float, decltype(m.free)> owned(image.pixels, m.free);
+  const int nc = image.channels;
   // Integer pixels (8/16-bit PNG, JPEG, …) are sRGB-encoded unless the file says it is linear;
   // float formats (EXR, HDR) are linear already.
-  const std::string colorspace = lower(spec.get_string_attribute("oiio:ColorSpace"));
-  const bool decode = !spec.format.is_floating_point() && colorspace != "linear";
-
+  const bool decode = !image.is_float && !image.is_linear;
   // Grey (with or without alpha) becomes R = G = B; alpha and extra channels are dropped.
-  const size_t n = size_t(spec.width) * size_t(spec.height);
+  const size_t n = size_t(image.width) * size_t(image.height);
   std::vector<float> rgb(n * 3);
   for (size_t i = 0; i < n; ++i)
     for (int c = 0; c < 3; ++c) {
-      const float v = all[i * nc + (nc >= 3 ? c : 0)];
+      const float v = image.pixels[i * nc + (nc >= 3 ? c : 0)];
       rgb[i * 3 + c] = decode ? srgb_to_linear(v) : v;
     }
-  width = spec.width;
-  height = spec.height;
+  width = image.width;
+  height = image.height;
   return rgb;
 }
 
@@ -137,21 +209,19 @@ std::vector<float> read_rgb(OIIO::ImageInput& in, const std::string& label, int&
 std::vector<float> read_image(const std::string& path, int& width, int& height) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw InputError(path, "cannot open image: no such file");
-
-  auto in = OIIO::ImageInput::open(path);
-  if (!in) throw InputError(path, "cannot open image: " + oiio_error(""));
-  return read_rgb(*in, path, width, height);
+  ZrakOiioImage image{};
+  char message[kMessageSize] = "";
+  if (!oiio().read(path.c_str(), &image, message, sizeof message)) throw InputError(path, message);
+  return to_linear_rgb(image, width, height);
 }
 
 std::vector<float> read_image_from_memory(const std::string& name, const void* data, size_t size,
                                           const std::string& format_hint, int& width, int& height) {
-  // OIIO picks the reader by the name's extension (and tries the others when that one fails).
-  OIIO::Filesystem::IOMemReader memory(const_cast<void*>(data), size);
-  const std::string as_file =
-      "embedded." + (format_hint.empty() ? std::string("png") : lower(format_hint));
-  auto in = OIIO::ImageInput::open(as_file, nullptr, &memory);
-  if (!in) throw InputError(name, "cannot decode embedded image: " + oiio_error(""));
-  return read_rgb(*in, name, width, height);
+  ZrakOiioImage image{};
+  char message[kMessageSize] = "";
+  if (!oiio().read_memory(data, size, format_hint.c_str(), &image, message, sizeof message))
+    throw InputError(name, message);
+  return to_linear_rgb(image, width, height);
 }
 
 }  // namespace zrak

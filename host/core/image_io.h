@@ -1,4 +1,5 @@
-// Image files through OpenImageIO.
+// Image files: PNG written through libpng; everything else through OpenImageIO, loaded on
+// first use as libzrak_oiio.so (host/core/oiio_module.cpp says why).
 #pragma once
 
 #include <cstddef>
@@ -21,6 +22,16 @@ std::vector<float> read_image(const std::string& path, int& width, int& height);
 // `name` labels its errors, `format_hint` is its extension when known ("png", "jpg").
 std::vector<float> read_image_from_memory(const std::string& name, const void* data, size_t size,
                                           const std::string& format_hint, int& width, int& height);
+
+// Text drawn into linear-or-display float RGB pixels in place (charts), by OpenImageIO.
+struct TextLabel {
+  int x = 0, y = 0, size = 13;  // baseline origin and height in pixels
+  std::string text;
+  float colour[3] = {1.0f, 1.0f, 1.0f};
+};
+// False (with OpenImageIO's reason in *why) when the font is missing.
+bool render_text(std::vector<float>& rgb, int width, int height, const std::vector<TextLabel>& labels,
+                 const std::string& font, std::string* why = nullptr);
 
 // The exact piecewise sRGB curve (IEC 61966-2-1) that write_image and read_image use, for
 // callers that encode or decode pixels themselves (the demos' window texture and screenshots).

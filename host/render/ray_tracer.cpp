@@ -36,7 +36,12 @@ RayTracer::RayTracer(ClContext& cl, const std::vector<SubSceneAccel>& sub_scenes
       packet_width_(packet_width > 0 ? packet_width : cl.default_packet_width()),
       closest_kernel_(cl.program(packet_width_), "intersect_closest"),
       any_kernel_(cl.program(packet_width_), "intersect_any"),
+      keys_kernel_(cl.program(packet_width_), "ray_keys"),
+      offsets_kernel_(cl.program(packet_width_), "key_offsets"),
+      scatter_kernel_(cl.program(packet_width_), "scatter_order"),
       sub_scenes_(flatten_sub_scenes(sub_scenes)) {
+  lane_stats_.upload(cl_, std::vector<cl_ulong>(4, 0));
+  order_.reserve(cl_, 1);  // bound even when a batch is traced as given
   nodes_.upload(cl_, sub_scenes_.nodes);
   leaf_primitives_.upload(cl_, sub_scenes_.leaves);
   sub_scenes_.nodes = {};  // on the device now; the spans are what the host still needs
@@ -72,16 +77,44 @@ void RayTracer::upload_rays(const std::vector<DevRay>& rays) {
   rays_.upload(cl_, rays);
 }
 
-double RayTracer::run_closest() {
+double RayTracer::run_closest(Order order) {
+  const auto t0 = std::chrono::steady_clock::now();
   hits_.reserve(cl_, ray_count_);
-  closest_kernel_.set_args(rays_, hits_, ray_count_, tlas_nodes_, instances_, nodes_, leaf_primitives_);
-  return run(closest_kernel_);
+  enqueue_closest(rays_, ray_count_, hits_, nullptr, order);
+  cl_.finish();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-double RayTracer::run_occluded() {
+double RayTracer::run_occluded(Order order) {
+  const auto t0 = std::chrono::steady_clock::now();
   occluded_.reserve(cl_, ray_count_);
-  any_kernel_.set_args(rays_, occluded_, ray_count_, tlas_nodes_, instances_, nodes_, leaf_primitives_);
-  return run(any_kernel_);
+  enqueue_occluded(rays_, ray_count_, occluded_, nullptr, order);
+  cl_.finish();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+zk_u32 RayTracer::enqueue_sort(const ClBuffer<DevRay>& rays, zk_u32 count, Order order, const EventSink& event) {
+  if (order != Order::kSorted || count < 2 * static_cast<zk_u32>(packet_width_)) return 0;
+  auto next_event = [&]() -> cl_event* { return event ? event() : nullptr; };
+  // The grid spans the scene's bounds (world space: where instanced rays start too).
+  const Bounds3& b = tlas_.bounds;
+  zk_f4 lo{0, 0, 0, 0}, inv_extent{0, 0, 0, 0};
+  if (!b.empty()) {
+    const Vec3 e = b.extent();
+    lo = {b.min.x, b.min.y, b.min.z, 0.0f};
+    inv_extent = {e.x > 0 ? 1.0f / e.x : 0.0f, e.y > 0 ? 1.0f / e.y : 0.0f, e.z > 0 ? 1.0f / e.z : 0.0f, 0.0f};
+  }
+  const zk_u32 blocks = (count + ZK_RAY_SORT_BLOCK - 1) / ZK_RAY_SORT_BLOCK;
+  sort_keys_.reserve(cl_, count);
+  order_.reserve(cl_, count);
+  sort_counts_.reserve(cl_, static_cast<size_t>(blocks) * ZK_RAY_SORT_BINS);
+  keys_kernel_.set_args(rays, count, lo, inv_extent, sort_keys_, sort_counts_, blocks);
+  keys_kernel_.run(cl_, blocks, 1, next_event());
+  offsets_kernel_.set_args(sort_counts_, blocks);
+  offsets_kernel_.run(cl_, 1, 1, next_event());
+  scatter_kernel_.set_args(sort_keys_, count, sort_counts_, blocks, order_);
+  scatter_kernel_.run(cl_, blocks, 1, next_event());
+  return 1;
 }
 
 void RayTracer::launch(const Kernel& kernel, zk_u32 count, cl_event* done) const {
@@ -90,36 +123,53 @@ void RayTracer::launch(const Kernel& kernel, zk_u32 count, cl_event* done) const
   kernel.run(cl_, (count + packet_width_ - 1) / packet_width_, packet_width_ > 1 ? 8 : 64, done);
 }
 
-double RayTracer::run(const Kernel& kernel) const {
-  const auto t0 = std::chrono::steady_clock::now();
-  launch(kernel, ray_count_, nullptr);
-  cl_.finish();
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-void RayTracer::enqueue_closest(const ClBuffer<DevRay>& rays, zk_u32 count, ClBuffer<DevHit>& hits, cl_event* done) {
-  closest_kernel_.set_args(rays, hits, count, tlas_nodes_, instances_, nodes_, leaf_primitives_);
+void RayTracer::enqueue_closest(const ClBuffer<DevRay>& rays, zk_u32 count, ClBuffer<DevHit>& hits, cl_event* done,
+                                Order order, const EventSink& sort_event) {
+  const zk_u32 ordered = enqueue_sort(rays, count, order, sort_event);
+  closest_kernel_.set_args(rays, hits, count, tlas_nodes_, instances_, nodes_, leaf_primitives_, ordered, order_,
+                           collect_stats_, lane_stats_);
   launch(closest_kernel_, count, done);
 }
 
 void RayTracer::enqueue_occluded(const ClBuffer<DevRay>& rays, zk_u32 count, ClBuffer<zk_u32>& occluded,
-                                 cl_event* done) {
-  any_kernel_.set_args(rays, occluded, count, tlas_nodes_, instances_, nodes_, leaf_primitives_);
+                                 cl_event* done, Order order, const EventSink& sort_event) {
+  const zk_u32 ordered = enqueue_sort(rays, count, order, sort_event);
+  any_kernel_.set_args(rays, occluded, count, tlas_nodes_, instances_, nodes_, leaf_primitives_, ordered, order_,
+                       collect_stats_, lane_stats_);
   launch(any_kernel_, count, done);
+}
+
+void RayTracer::set_lane_stats(bool on) {
+  collect_stats_ = on ? 1u : 0u;
+  lane_stats_.upload(cl_, std::vector<cl_ulong>(4, 0));
+}
+
+RayTracer::LaneStats RayTracer::lane_stats() const {
+  const std::vector<cl_ulong> c = lane_stats_.download(cl_);
+  LaneStats s;
+  s.packets = c[0], s.visits = c[1], s.lanes = c[2], s.alone = c[3];
+  return s;
+}
+
+std::vector<zk_u32> RayTracer::sorted_order(zk_u32 count) const {
+  ZK_ASSERT(count <= order_.size(), "sorted_order: more rays than the last sort had");
+  std::vector<zk_u32> out(count);
+  order_.download(cl_, out.data(), count);
+  return out;
 }
 
 std::vector<DevHit> RayTracer::download_hits() { return hits_.download(cl_); }
 std::vector<zk_u32> RayTracer::download_occluded() { return occluded_.download(cl_); }
 
-std::vector<DevHit> RayTracer::closest(const std::vector<DevRay>& rays) {
+std::vector<DevHit> RayTracer::closest(const std::vector<DevRay>& rays, Order order) {
   upload_rays(rays);
-  run_closest();
+  run_closest(order);
   return download_hits();
 }
 
-std::vector<zk_u32> RayTracer::occluded(const std::vector<DevRay>& rays) {
+std::vector<zk_u32> RayTracer::occluded(const std::vector<DevRay>& rays, Order order) {
   upload_rays(rays);
-  run_occluded();
+  run_occluded(order);
   return download_occluded();
 }
 

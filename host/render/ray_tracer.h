@@ -17,8 +17,15 @@
 // (+inf allowed); upload_rays() throws zrak::Error naming the first ray that has not.
 // For timing without transfers: upload_rays(), then run_closest()/run_occluded() return
 // the seconds from enqueue to finish, then download_hits()/download_occluded().
+//
+// Ray order: with Order::kSorted a batch is first sorted on the device by its directions'
+// octant and its origins' Morton code (kernels/stages/reorder_rays.cl), then traced in that
+// order; every hit still lands at its ray's index and is the same bit for bit. It pays for
+// incoherent batches (secondary and shadow rays), whose packets then hold rays running the
+// same way from near places; camera rays in tile order are coherent already.
 #pragma once
 
+#include <functional>
 #include <vector>
 
 #include "host/accel/instances.h"
@@ -54,25 +61,47 @@ class RayTracer {
   const DevSubScenes::Span& sub_scene(size_t i) const { return sub_scenes_.spans.at(i); }
   size_t sub_scene_count() const { return sub_scenes_.spans.size(); }
 
-  std::vector<DevHit> closest(const std::vector<DevRay>& rays);
-  std::vector<zk_u32> occluded(const std::vector<DevRay>& rays);
+  enum class Order { kAsGiven, kSorted };
+
+  std::vector<DevHit> closest(const std::vector<DevRay>& rays, Order order = Order::kAsGiven);
+  std::vector<zk_u32> occluded(const std::vector<DevRay>& rays, Order order = Order::kAsGiven);
 
   void upload_rays(const std::vector<DevRay>& rays);
-  double run_closest();   // seconds
-  double run_occluded();  // seconds
+  double run_closest(Order order = Order::kAsGiven);   // seconds, the sort included
+  double run_occluded(Order order = Order::kAsGiven);  // seconds, the sort included
   std::vector<DevHit> download_hits();
   std::vector<zk_u32> download_occluded();
 
   // The same kernels on buffers the caller owns (the renderer's queues): enqueued, not
-  // waited for; `done` (optional) receives the kernel's event.
-  void enqueue_closest(const ClBuffer<DevRay>& rays, zk_u32 count, ClBuffer<DevHit>& hits, cl_event* done);
-  void enqueue_occluded(const ClBuffer<DevRay>& rays, zk_u32 count, ClBuffer<zk_u32>& occluded, cl_event* done);
+  // waited for; `done` (optional) receives the kernel's event, and `sort_event` (optional,
+  // with Order::kSorted) hands out one event per kernel of the sort.
+  using EventSink = std::function<cl_event*()>;
+  void enqueue_closest(const ClBuffer<DevRay>& rays, zk_u32 count, ClBuffer<DevHit>& hits, cl_event* done,
+                       Order order = Order::kAsGiven, const EventSink& sort_event = {});
+  void enqueue_occluded(const ClBuffer<DevRay>& rays, zk_u32 count, ClBuffer<zk_u32>& occluded, cl_event* done,
+                        Order order = Order::kAsGiven, const EventSink& sort_event = {});
+
+  // How full the packets were (CPU packet traversal; all zero at packet width 1): summed over
+  // the launches since set_lane_stats(true), which zeroes them. Off by default (the counts
+  // cost a few atomics per work item).
+  struct LaneStats {
+    uint64_t packets = 0, visits = 0, lanes = 0, alone = 0;  // alone: lanes finished one by one
+    double occupancy(int width) const { return visits ? double(lanes) / (double(visits) * width) : 0.0; }
+  };
+  void set_lane_stats(bool on);
+  LaneStats lane_stats() const;
+
+  // The order the last sorted batch of `count` rays was traced in (tests).
+  std::vector<zk_u32> sorted_order(zk_u32 count) const;
 
  private:
   ClContext& cl_;
   int packet_width_;
   Kernel closest_kernel_;
   Kernel any_kernel_;
+  Kernel keys_kernel_, offsets_kernel_, scatter_kernel_;  // the ray sort
+  ClBuffer<zk_u32> sort_counts_, order_;
+  ClBuffer<uint16_t> sort_keys_;
   DevSubScenes sub_scenes_;                 // spans kept; nodes and leaves live on the device
   ClBuffer<DevKdNode> nodes_;               // every sub-scene's tree
   ClBuffer<DevPrimitive> leaf_primitives_;  // Wald records in leaf order (flatten_sub_scenes)
@@ -84,8 +113,11 @@ class RayTracer {
   ClBuffer<DevHit> hits_;
   ClBuffer<zk_u32> occluded_;
   zk_u32 ray_count_ = 0;
+  zk_u32 collect_stats_ = 0;
+  ClBuffer<cl_ulong> lane_stats_;  // packets, visits, lanes, alone (intersect_*.cl)
 
-  double run(const Kernel& kernel) const;  // seconds from enqueue to finish
+  // Sorts rays[0 … count) into order_ (Order::kSorted) and returns 1, or returns 0.
+  zk_u32 enqueue_sort(const ClBuffer<DevRay>& rays, zk_u32 count, Order order, const EventSink& event);
   void launch(const Kernel& kernel, zk_u32 count, cl_event* done) const;
 };
 

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <climits>
+#include <cstring>
 #include <numeric>
 
 #include "host/core/check.h"
@@ -55,7 +57,8 @@ std::vector<SubSceneAccel> build_accels(const std::vector<SceneGeometry>& geomet
 
 const char* stage_name(Stage s) {
   static const char* names[kStageCount] = {"generate_camera_rays", "intersect_closest", "shade_surface",
-                                           "intersect_any",        "accumulate",        "resolve"};
+                                           "intersect_any",        "accumulate",        "resolve",
+                                           "reorder_rays"};
   return names[static_cast<int>(s)];
 }
 
@@ -113,7 +116,9 @@ struct Renderer::FrameWork {
 void Renderer::trace_depth(FrameWork& work, zk_u32 depth, zk_u32 count) {
   PathQueue& queue = queues_[depth];
   PathQueue& next = queues_[depth + 1];
-  tracer_.enqueue_closest(queue.rays, count, queue.hits, work.timed(Stage::kIntersectClosest));
+  const RayTracer::EventSink sort_event = [&work] { return work.timed(Stage::kReorderRays); };
+  tracer_.enqueue_closest(queue.rays, count, queue.hits, work.timed(Stage::kIntersectClosest),
+                          depth > 0 ? secondary_order_ : RayTracer::Order::kAsGiven, sort_event);
   const size_t children = work.children(depth);
   size_t chunk = children > 0 ? work.capacity / children : work.capacity;
   if (work.shadows_per_ray > 0) chunk = std::min(chunk, work.shadow_capacity / work.shadows_per_ray);
@@ -134,7 +139,8 @@ void Renderer::trace_depth(FrameWork& work, zk_u32 depth, zk_u32 count) {
     ZK_ASSERT(counts.shadow_rays <= work.shadow_capacity && counts.next_rays <= (end - first) * children,
               "a ray queue overflowed");
     if (counts.shadow_rays > 0) {
-      tracer_.enqueue_occluded(shadow_rays_, counts.shadow_rays, occluded_, work.timed(Stage::kIntersectAny));
+      tracer_.enqueue_occluded(shadow_rays_, counts.shadow_rays, occluded_, work.timed(Stage::kIntersectAny),
+                               secondary_order_, sort_event);
       accumulate_.set_args(counts.shadow_rays, shadow_info_, occluded_, sums_);
       accumulate_.run(cl_, counts.shadow_rays, 64, work.timed(Stage::kAccumulate));
     }
@@ -146,7 +152,12 @@ void Renderer::trace_depth(FrameWork& work, zk_u32 depth, zk_u32 count) {
 }
 
 void Renderer::set_lights(const std::vector<Light>& lights) {
-  light_records_ = flatten_lights(lights, scene_path_);
+  std::vector<DevLight> records = flatten_lights(lights, scene_path_);
+  // The records are value-initialised, padding too: equal bytes are equal lights.
+  if (records.size() != light_records_.size() ||
+      std::memcmp(records.data(), light_records_.data(), records.size() * sizeof(DevLight)) != 0)
+    reset_accumulation();
+  light_records_ = std::move(records);
   lights_.upload(cl_, light_records_);
 }
 
@@ -162,6 +173,11 @@ RayTracer::UpdateTimes Renderer::set_instances(const std::vector<Instance>& inst
     placed.push_back({i.sub_scene + 1, i.world_from_object, i.material >= 0 ? static_cast<zk_u32>(i.material)
                                                                              : ZK_NO_MATERIAL});
   }
+  const auto same = [](const InstancePlacement& a, const InstancePlacement& b) {
+    return a.sub_scene == b.sub_scene && a.world_from_object == b.world_from_object && a.material == b.material;
+  };
+  if (!std::equal(placed.begin(), placed.end(), placements_.begin(), placements_.end(), same)) reset_accumulation();
+  placements_ = placed;
   const RayTracer::UpdateTimes times = tracer_.set_instances(placed);
   // Secondary rays leave surfaces this far: a scale-relative epsilon of the whole scene.
   const Bounds3& b = tracer_.tlas().bounds;
@@ -169,8 +185,46 @@ RayTracer::UpdateTimes Renderer::set_instances(const std::vector<Instance>& inst
   return times;
 }
 
-std::vector<float> Renderer::render(const RenderSettings& settings, RenderStats* stats_out,
+DevFrame Renderer::image_frame(const RenderSettings& settings) const {
+  DevFrame frame = flatten_frame(settings, pinhole_from(camera_, settings.width, settings.height),
+                                 static_cast<zk_u32>(light_records_.size()),
+                                 static_cast<zk_u32>(tracer_.instances().size()), ray_epsilon_);
+  frame.spp = frame.first_sample = frame.jitter = 0;
+  return frame;
+}
+
+std::vector<float> Renderer::render(const RenderSettings& settings, RenderStats* stats,
                                     const std::function<void(double)>& progress) {
+  reset_accumulation();  // its sums are about to be this frame's
+  return draw(settings, /*clear_sums=*/true, static_cast<zk_u32>(settings.samples_per_pixel), stats, progress);
+}
+
+std::vector<float> Renderer::accumulate(const RenderSettings& settings, RenderStats* stats) {
+  ZK_ASSERT(settings.samples_per_pixel > 0, "render settings");
+  // DevFrame is value-initialised with named padding: equal bytes are an equal frame. The
+  // camera, the image size and every setting the stages read are in it; the lights and the
+  // instances are compared where they are set.
+  const DevFrame key = image_frame(settings);
+  if (std::memcmp(&key, &accumulated_frame_, sizeof key) != 0) reset_accumulation();
+  const zk_u32 first = accumulated_;
+  if (static_cast<uint64_t>(first) + static_cast<uint64_t>(settings.samples_per_pixel) > INT_MAX)
+    throw Error("progressive refinement: more than " + std::to_string(INT_MAX) + " samples per pixel");
+  RenderSettings s = settings;
+  s.first_sample = static_cast<int>(first);
+  // Every sample jittered, the first too: which samples a frame draws must not change them,
+  // so that N frames of one sample are one frame of N.
+  s.jitter = true;
+  const zk_u32 total = first + static_cast<zk_u32>(settings.samples_per_pixel);
+  // Until the frame has drawn, the sums hold a part of it: a frame that throws restarts.
+  reset_accumulation();
+  std::vector<float> rgb = draw(s, /*clear_sums=*/first == 0, total, stats, {});
+  accumulated_ = total;
+  accumulated_frame_ = key;
+  return rgb;
+}
+
+std::vector<float> Renderer::draw(const RenderSettings& settings, bool clear_sums, zk_u32 resolve_samples,
+                                  RenderStats* stats_out, const std::function<void(double)>& progress) {
   const auto t0 = std::chrono::steady_clock::now();
   const int width = settings.width, height = settings.height;
   ZK_ASSERT(width > 0 && height > 0 && settings.samples_per_pixel > 0 && settings.tile_size > 0, "render settings");
@@ -223,9 +277,12 @@ std::vector<float> Renderer::render(const RenderSettings& settings, RenderStats*
   occluded_.reserve(cl_, work.shadow_capacity);
   work.stats.queue_capacity = capacity;
   work.stats.queue_bytes = fixed_bytes + capacity * queue_bytes_per_ray;
-  const int64_t zero64 = 0;
-  ZK_CL_CHECK(clEnqueueFillBuffer(cl_.queue(), sums_.mem(), &zero64, sizeof zero64, 0, 3 * pixels * sizeof(int64_t), 0,
-                                  nullptr, nullptr));
+  // Kept (progressive refinement) only for a frame of the same size: reserve then reallocates nothing.
+  if (clear_sums) {
+    const int64_t zero64 = 0;
+    ZK_CL_CHECK(clEnqueueFillBuffer(cl_.queue(), sums_.mem(), &zero64, sizeof zero64, 0, 3 * pixels * sizeof(int64_t),
+                                    0, nullptr, nullptr));
+  }
 
   const size_t total = pixels * spp;
   for (size_t first = 0; first < total; first += capacity) {
@@ -237,7 +294,7 @@ std::vector<float> Renderer::render(const RenderSettings& settings, RenderStats*
     ++work.stats.batches;
     if (progress) progress(static_cast<double>(first + n) / static_cast<double>(total));
   }
-  resolve_.set_args(static_cast<zk_u32>(pixels), sums_, frame, image_);
+  resolve_.set_args(static_cast<zk_u32>(pixels), resolve_samples, sums_, image_);
   resolve_.run(cl_, pixels, 64, work.timed(Stage::kResolve));
   const std::vector<zk_f4> image = image_.download(cl_);
 

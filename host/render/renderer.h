@@ -6,6 +6,10 @@
 //   RenderStats stats;
 //   std::vector<float> rgb = renderer.render(scene.settings, &stats);
 //
+// Progressive refinement (docs/architecture.md, "Determinism"): accumulate()
+// instead of render() adds the frame's samples to those of the frames before it while
+// nothing that changes the image changed, and returns the mean of them all.
+//
 // Direct light from point and rectangle lights with hard/soft shadows, the ambient term,
 // textured materials, anti-aliasing; mirror, glossy (at the camera ray's hit) and refracted
 // rays with absorption, to the maximum depth: each depth's rays are one path queue, traced
@@ -30,8 +34,11 @@
 namespace zrak {
 
 // The stages, named as their kernels and files (kernels/stages/<name>.cl).
-enum class Stage { kGenerateCameraRays, kIntersectClosest, kShadeSurface, kIntersectAny, kAccumulate, kResolve };
-constexpr int kStageCount = 6;
+enum class Stage {
+  kGenerateCameraRays, kIntersectClosest, kShadeSurface, kIntersectAny, kAccumulate, kResolve,
+  kReorderRays  // the ray sort before tracing a reflected/refracted or shadow queue (set_ray_order)
+};
+constexpr int kStageCount = 7;
 const char* stage_name(Stage s);
 
 struct RenderStats {
@@ -54,14 +61,34 @@ class Renderer {
 
   // Moving content, every frame: the scene's instances where they are now (the same
   // sub-scenes as at construction; the static geometry stays put). Rebuilds the top level.
+  // What they are given restarts the accumulation (below) only when it differs from what the
+  // renderer had (the camera: seen by the next accumulate()), so a caller may call them every
+  // frame with the same values.
   RayTracer::UpdateTimes set_instances(const std::vector<Instance>& instances);
   void set_camera(const Camera& camera) { camera_ = camera; }
   void set_lights(const std::vector<Light>& lights);
 
-  // Linear RGB, rows top to bottom, width × height of `settings`. `progress`, when given, is
-  // called after every batch with the fraction of camera rays done.
+  // Linear RGB, rows top to bottom, width × height of `settings`: samples first_sample …
+  // first_sample + samples_per_pixel − 1 of every pixel, their mean. `progress`, when given,
+  // is called after every batch with the fraction of camera rays done. Restarts the
+  // accumulation (it reuses its pixel sums).
   std::vector<float> render(const RenderSettings& settings, RenderStats* stats = nullptr,
                             const std::function<void(double)>& progress = {});
+
+  // Progressive refinement: adds settings.samples_per_pixel samples of every pixel, numbered
+  // from accumulated_samples() on and all jittered, to the pixel sums the previous calls
+  // left, and returns the mean of all of them. So frames of n1, n2, … samples give, bit for
+  // bit, the image render() gives with n1 + n2 + … samples (and jitter on). It starts again
+  // from sample 0 by itself when something that changes the image changed since the previous
+  // call: the camera (set_camera), the lights (set_lights), the instances' placement
+  // (set_instances), a setting (any but samples_per_pixel, tile_size, first_sample and
+  // jitter, which only say how the samples are drawn), or when render() ran in between.
+  // settings.first_sample and settings.jitter are ignored.
+  std::vector<float> accumulate(const RenderSettings& settings, RenderStats* stats = nullptr);
+  // The next accumulate() starts from sample 0.
+  void reset_accumulation() { accumulated_ = 0; }
+  // Samples per pixel in the last accumulate()'s image; 0 after a restart.
+  int accumulated_samples() const { return static_cast<int>(accumulated_); }
 
   // The kd-tree of the static geometry (sub-scene 0) and of each sub-scene after it.
   const std::vector<KdBuildStats>& tree_stats() const { return tree_stats_; }
@@ -71,11 +98,16 @@ class Renderer {
   // in batches, and each depth's queue is shaded in chunks whose children fit the next one.
   void set_memory_budget(size_t bytes) { memory_budget_ = bytes; }
 
+  // Whether reflected/refracted and shadow queues are sorted on the device before they are
+  // traced (RayTracer::Order; camera rays go in tile order). Images are the same either way.
+  void set_ray_order(RayTracer::Order secondary) { secondary_order_ = secondary; }
+
  private:
   ClContext& cl_;
   std::string scene_path_;  // the scene's file, for messages
   Camera camera_;
   std::vector<DevLight> light_records_;
+  std::vector<InstancePlacement> placements_;  // as last given to set_instances
   size_t material_count_ = 0;
   std::vector<SceneGeometry> geometry_;  // static, then each sub-scene (released once uploaded)
   std::vector<KdBuildStats> tree_stats_;
@@ -110,6 +142,19 @@ class Renderer {
 
   Kernel generate_, shade_, accumulate_, resolve_;
   size_t memory_budget_ = 0;
+  RayTracer::Order secondary_order_ = RayTracer::Order::kAsGiven;
+
+  // Progressive refinement: the samples per pixel in sums_ and the frame they were drawn
+  // with (its spp, first_sample and jitter zeroed): another frame means another image.
+  zk_u32 accumulated_ = 0;
+  DevFrame accumulated_frame_{};
+
+  // The frame as accumulate() compares it: everything the stages see but how samples are drawn.
+  DevFrame image_frame(const RenderSettings& settings) const;
+  // Draws samples settings.first_sample … of every pixel into sums_ (zeroed first when
+  // `clear_sums`) and resolves them as `resolve_samples` samples per pixel.
+  std::vector<float> draw(const RenderSettings& settings, bool clear_sums, zk_u32 resolve_samples,
+                          RenderStats* stats, const std::function<void(double)>& progress);
 
   // Traces depth `depth`'s queue (count rays) and shades it chunk by chunk, each chunk's
   // shadow rays traced and accumulated and its children traced (recursively) before the next.

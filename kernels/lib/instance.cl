@@ -142,7 +142,7 @@ inline ZkPacket zk_packet_to_object(__global const DevInstance* inst, const ZkPa
 
 inline ZkPacketHit zk_scene_traverse_packet(__global const DevTlasNode* tlas, __global const DevInstance* instances,
                                             __global const DevKdNode* nodes, __global const DevPrimitive* leaves,
-                                            const ZkPacket* p, int any_hit) {
+                                            const ZkPacket* p, int any_hit, ZkLaneStats* stats) {
   ZkPacketHit best;
   best.t = p->tmax;
   best.u = best.v = (zk_pf)(0.0f);
@@ -168,7 +168,7 @@ inline ZkPacketHit zk_scene_traverse_packet(__global const DevTlasNode* tlas, __
         __global const DevInstance* inst = instances + i;
         const ZkPacket q = zk_packet_to_object(inst, p, select(best.t, (zk_pf)(-INFINITY), done));
         const ZkPacketHit h = zk_kd_traverse_packet(nodes + inst->node_base, leaves + inst->leaf_base,
-                                                    zk_instance_kd_info(inst), &q, any_hit);
+                                                    zk_instance_kd_info(inst), &q, any_hit, stats);
         const zk_pu id = h.id + (zk_pu)(inst->id_base);
         const zk_pi m = (h.id != (zk_pu)(ZK_MISS)) & ((h.t < best.t) | (id < best.id)) & ~done;
         best.t = select(best.t, h.t, m);

@@ -33,27 +33,19 @@ inline int zk_intersect_primitive(__global const DevPrimitive* p, float3 org, fl
                                            : zk_intersect_triangle(p, org, dir, tmin, tmax, t, u, v);
 }
 
-inline DevHit zk_kd_traverse(__global const DevKdNode* nodes, __global const DevPrimitive* leaf_prims,
-                             DevKdInfo info, DevRay ray, int any_hit) {
-  DevHit hit;
-  hit.t = ray.dir_tmax.w;
-  hit.id = ZK_MISS;
-  hit.u = 0.0f;
-  hit.v = 0.0f;
-  const float3 org = ray.org_tmin.xyz, dir = ray.dir_tmax.xyz;
-  const float3 inv_dir = (float3)(1.0f) / dir;
-  const float ray_tmin = ray.org_tmin.w;
-  float tmin = ray_tmin, tmax = ray.dir_tmax.w;
-  if (info.bounds_min.x > info.bounds_max.x ||
-      !zk_clip_to_box(info.bounds_min.xyz, info.bounds_max.xyz, org, inv_dir, &tmin, &tmax))
-    return hit;
-
+/* The subtree under node `root`, entered over [tmin, tmax] of the ray (org, dir; tests run
+ * over [ray_tmin, hit->t]): updates *hit with any closer hit. zk_kd_traverse starts it at the
+ * root; the packet traversal continues a lane on its own with it once few lanes of a packet
+ * are left (kdtree_traverse_packet.cl), so both walk a lane's subtree exactly alike. */
+inline void zk_kd_walk(__global const DevKdNode* nodes, __global const DevPrimitive* leaf_prims, uint root,
+                       float tmin, float tmax, float3 org, float3 dir, float3 inv_dir, float ray_tmin, DevHit* hit,
+                       int any_hit) {
   uint stack_node[ZK_KD_MAX_DEPTH + 1];
   float stack_tmin[ZK_KD_MAX_DEPTH + 1], stack_tmax[ZK_KD_MAX_DEPTH + 1];
   int top = 0;
-  uint index = 0;
+  uint index = root;
   for (;;) {
-    if (hit.t < tmin) break; /* the closest hit lies before every node still to visit */
+    if (hit->t < tmin) break; /* the closest hit lies before every node still to visit */
     const DevKdNode node = nodes[index];
     if (!zk_node_is_leaf(node)) {
       /* Order the children along the ray; visit the far one only if the ray reaches it. */
@@ -95,12 +87,12 @@ inline DevHit zk_kd_traverse(__global const DevKdNode* nodes, __global const Dev
       __global const DevPrimitive* prim = leaf_prims + offset + i;
       const uint id = as_uint(prim->b.w);
       float t, u, v;
-      if (zk_intersect_primitive(prim, org, dir, ray_tmin, hit.t, &t, &u, &v) && zk_closer(t, id, hit.t, hit.id)) {
-        hit.t = t;
-        hit.id = id;
-        hit.u = u;
-        hit.v = v;
-        if (any_hit) return hit;
+      if (zk_intersect_primitive(prim, org, dir, ray_tmin, hit->t, &t, &u, &v) && zk_closer(t, id, hit->t, hit->id)) {
+        hit->t = t;
+        hit->id = id;
+        hit->u = u;
+        hit->v = v;
+        if (any_hit) return;
       }
     }
     if (top == 0) break;
@@ -109,5 +101,22 @@ inline DevHit zk_kd_traverse(__global const DevKdNode* nodes, __global const Dev
     tmin = stack_tmin[top];
     tmax = stack_tmax[top];
   }
+}
+
+inline DevHit zk_kd_traverse(__global const DevKdNode* nodes, __global const DevPrimitive* leaf_prims,
+                             DevKdInfo info, DevRay ray, int any_hit) {
+  DevHit hit;
+  hit.t = ray.dir_tmax.w;
+  hit.id = ZK_MISS;
+  hit.u = 0.0f;
+  hit.v = 0.0f;
+  const float3 org = ray.org_tmin.xyz, dir = ray.dir_tmax.xyz;
+  const float3 inv_dir = (float3)(1.0f) / dir;
+  const float ray_tmin = ray.org_tmin.w;
+  float tmin = ray_tmin, tmax = ray.dir_tmax.w;
+  if (info.bounds_min.x > info.bounds_max.x ||
+      !zk_clip_to_box(info.bounds_min.xyz, info.bounds_max.xyz, org, inv_dir, &tmin, &tmax))
+    return hit;
+  zk_kd_walk(nodes, leaf_prims, 0u, tmin, tmax, org, dir, inv_dir, ray_tmin, &hit, any_hit);
   return hit;
 }

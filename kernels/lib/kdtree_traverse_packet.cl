@@ -31,8 +31,9 @@ typedef uint8 zk_pu;
 #error "ZK_PACKET_WIDTH must be 1, 8 or 16"
 #endif
 
-/* Rays first .. first + ZK_PACKET_WIDTH - 1 as vectors; lanes past `count` get an empty
- * interval (tmin = +inf, tmax = -inf) and so never hit anything. */
+/* Rays first .. first + ZK_PACKET_WIDTH - 1 (of the queue, or of `order` when `ordered`) as
+ * vectors; lanes past `count` get an empty interval (tmin = +inf, tmax = -inf) and so never
+ * hit anything. */
 typedef struct ZkPacket {
   zk_pf ox, oy, oz, dx, dy, dz, tmin, tmax;
 } ZkPacket;
@@ -44,12 +45,13 @@ typedef struct ZkPacketHit {
 
 inline zk_pf zk_pick(uint axis, zk_pf x, zk_pf y, zk_pf z) { return axis == 0 ? x : (axis == 1 ? y : z); }
 
-inline ZkPacket zk_load_packet(__global const DevRay* rays, uint first, uint count) {
+inline ZkPacket zk_load_packet(__global const DevRay* rays, uint first, uint count, uint ordered,
+                               __global const uint* order) {
   float c[8][ZK_PACKET_WIDTH];
   for (uint l = 0; l < ZK_PACKET_WIDTH; ++l) {
     const uint i = first + l;
     if (i < count) {
-      const DevRay r = rays[i];
+      const DevRay r = rays[ordered ? order[i] : i];
       c[0][l] = r.org_tmin.x, c[1][l] = r.org_tmin.y, c[2][l] = r.org_tmin.z, c[3][l] = r.org_tmin.w;
       c[4][l] = r.dir_tmax.x, c[5][l] = r.dir_tmax.y, c[6][l] = r.dir_tmax.z, c[7][l] = r.dir_tmax.w;
     } else {
@@ -131,8 +133,45 @@ inline zk_pi zk_intersect_sphere_packet(__global const DevPrimitive* s, const Zk
   return m;
 }
 
+/* Lanes of a packet still tracing, in `m` (a lane is -1 or 0). */
+inline int zk_count_lanes(zk_pi m) {
+#if ZK_PACKET_WIDTH == 16
+  const int8 s8 = m.lo + m.hi;
+#else
+  const int8 s8 = m;
+#endif
+  const int4 s4 = s8.lo + s8.hi;
+  const int2 s2 = s4.lo + s4.hi;
+  return -(s2.x + s2.y);
+}
+
+/* What a packet did, summed per work item (intersect_*.cl write them out when asked):
+ * node visits of the packet, the active lanes at them, and lanes finished alone. */
+typedef struct ZkLaneStats {
+  uint visits, lanes, alone;
+} ZkLaneStats;
+
+#pragma OPENCL EXTENSION cl_khr_int64_base_atomics : enable
+/* lane_stats[0..3] += packets, visits, active lanes at them, lanes finished alone (zrak bench). */
+inline void zk_add_lane_stats(uint collect, __global ulong* lane_stats, const ZkLaneStats* s) {
+  if (!collect) return;
+  atom_add(&lane_stats[0], 1ul);
+  atom_add(&lane_stats[1], (ulong)s->visits);
+  atom_add(&lane_stats[2], (ulong)s->lanes);
+  atom_add(&lane_stats[3], (ulong)s->alone);
+}
+
+/* Below this many active lanes a packet's node is cheaper walked by each lane alone: a step
+ * of 16 lanes costs several one-ray steps (two AVX2 registers per vector, the masks, the
+ * reductions), so a packet whose rays have parted pays for lanes that do nothing. Each lane
+ * walks the node's subtree over its own interval (zk_kd_walk), which is what it would have
+ * met inside the packet, so hits stay the same bit for bit (tested). 0 turns it off. */
+#ifndef ZK_PACKET_ALONE_LANES
+#define ZK_PACKET_ALONE_LANES 3
+#endif
+
 inline ZkPacketHit zk_kd_traverse_packet(__global const DevKdNode* nodes, __global const DevPrimitive* leaf_prims,
-                                         DevKdInfo info, const ZkPacket* p, int any_hit) {
+                                         DevKdInfo info, const ZkPacket* p, int any_hit, ZkLaneStats* stats) {
   ZkPacketHit hit;
   hit.t = p->tmax;
   hit.u = hit.v = (zk_pf)(0.0f);
@@ -146,6 +185,14 @@ inline ZkPacketHit zk_kd_traverse_packet(__global const DevKdNode* nodes, __glob
   zk_clip_slab_packet((info.bounds_min.y - p->oy) * idy, (info.bounds_max.y - p->oy) * idy, &tmin, &tmax);
   zk_clip_slab_packet((info.bounds_min.z - p->oz) * idz, (info.bounds_max.z - p->oz) * idz, &tmin, &tmax);
 
+#if ZK_PACKET_ALONE_LANES > 0
+  /* Each lane's ray, for walking it alone. */
+  float ray_ox[ZK_PACKET_WIDTH], ray_oy[ZK_PACKET_WIDTH], ray_oz[ZK_PACKET_WIDTH], ray_dx[ZK_PACKET_WIDTH],
+      ray_dy[ZK_PACKET_WIDTH], ray_dz[ZK_PACKET_WIDTH], ray_tmin[ZK_PACKET_WIDTH];
+  zk_pstore(p->ox, 0, ray_ox), zk_pstore(p->oy, 0, ray_oy), zk_pstore(p->oz, 0, ray_oz);
+  zk_pstore(p->dx, 0, ray_dx), zk_pstore(p->dy, 0, ray_dy), zk_pstore(p->dz, 0, ray_dz);
+  zk_pstore(p->tmin, 0, ray_tmin);
+#endif
   uint stack_node[ZK_KD_MAX_DEPTH + 1];
   zk_pf stack_tmin[ZK_KD_MAX_DEPTH + 1], stack_tmax[ZK_KD_MAX_DEPTH + 1];
   int top = 0;
@@ -164,6 +211,33 @@ inline ZkPacketHit zk_kd_traverse_packet(__global const DevKdNode* nodes, __glob
      * closest hit (and, for any hit, no occluder yet). */
     const zk_pi active = (tmin <= tmax) & (tmin <= hit.t) & ~done;
     if (any(active)) {
+      const int lanes_active = zk_count_lanes(active);
+      stats->visits += 1u;
+      stats->lanes += (uint)lanes_active;
+#if ZK_PACKET_ALONE_LANES > 0
+      if (lanes_active <= ZK_PACKET_ALONE_LANES) {
+        stats->alone += (uint)lanes_active;
+        float lo[ZK_PACKET_WIDTH], hi[ZK_PACKET_WIDTH], ht[ZK_PACKET_WIDTH], hu[ZK_PACKET_WIDTH], hv[ZK_PACKET_WIDTH];
+        uint hid[ZK_PACKET_WIDTH];
+        int act[ZK_PACKET_WIDTH];
+        zk_pstore(tmin, 0, lo), zk_pstore(tmax, 0, hi), zk_pstore(active, 0, act);
+        zk_pstore(hit.t, 0, ht), zk_pstore(hit.u, 0, hu), zk_pstore(hit.v, 0, hv), zk_pstore(hit.id, 0, hid);
+        for (uint l = 0; l < ZK_PACKET_WIDTH; ++l) {
+          if (!act[l]) continue;
+          DevHit h;
+          h.t = ht[l], h.id = hid[l], h.u = hu[l], h.v = hv[l];
+          const float3 org = (float3)(ray_ox[l], ray_oy[l], ray_oz[l]), dir = (float3)(ray_dx[l], ray_dy[l], ray_dz[l]);
+          zk_kd_walk(nodes, leaf_prims, index, lo[l], hi[l], org, dir, (float3)(1.0f) / dir, ray_tmin[l], &h, any_hit);
+          ht[l] = h.t, hid[l] = h.id, hu[l] = h.u, hv[l] = h.v;
+        }
+        hit.t = zk_pload(0, ht), hit.u = zk_pload(0, hu), hit.v = zk_pload(0, hv), hit.id = zk_pload(0, hid);
+        if (any_hit) {
+          done |= hit.id != (zk_pu)(ZK_MISS);
+          if (all(done)) return hit;
+        }
+      } else
+#endif
+      {
       const DevKdNode node = nodes[index];
       if (!zk_node_is_leaf(node)) {
         const uint axis = zk_node_axis(node);
@@ -239,6 +313,7 @@ inline ZkPacketHit zk_kd_traverse_packet(__global const DevKdNode* nodes, __glob
             if (all(done)) return hit;
           }
         }
+      }
       }
     }
     if (top == 0) break;

@@ -46,6 +46,13 @@ static inline zk_u32 zk_as_u32_(float f) {
 /* The deepest kd-tree the builder may make; the device traversal stack has this many
  * entries. The builder asserts it (host/accel/kdtree_builder.cpp). */
 #define ZK_KD_MAX_DEPTH 48
+/* The ray sort (stages/reorder_rays.cl): rays per block, and the keys: the direction's octant
+ * above a Morton cell of the origin on a 2^ZK_RAY_SORT_CELL_BITS grid per axis. */
+#define ZK_RAY_SORT_BLOCK 256u
+#ifndef ZK_RAY_SORT_CELL_BITS
+#define ZK_RAY_SORT_CELL_BITS 1
+#endif
+#define ZK_RAY_SORT_BINS (8u << (3 * ZK_RAY_SORT_CELL_BITS))
 
 /* Primitive id of a ray that hit nothing. */
 #define ZK_MISS 0xFFFFFFFFu

@@ -1,10 +1,11 @@
 /* resolve — pixel sums to the image: the mean of each pixel's samples, linear float RGB.
- * Reads:  sums[3 · pixels] (fixed point), the frame's samples per pixel.
+ * Reads:  sums[3 · pixels] (fixed point) of `samples` samples per pixel: the frame's, or
+ *         under progressive refinement those of every frame accumulated so far.
  * Writes: image[pixels] (RGB, w = 1).
  * Next stage: none (the host writes the file or shows it). */
-__kernel void resolve(uint pixels, __global const long* sums, DevFrame frame, __global float4* image) {
+__kernel void resolve(uint pixels, uint samples, __global const long* sums, __global float4* image) {
   const uint i = get_global_id(0);
   if (i >= pixels) return;
-  const float scale = 1.0f / (ZK_FIXED_ONE * (float)frame.spp);
+  const float scale = 1.0f / (ZK_FIXED_ONE * (float)samples);
   image[i] = (float4)((float)sums[3 * i] * scale, (float)sums[3 * i + 1] * scale, (float)sums[3 * i + 2] * scale, 1.0f);
 }

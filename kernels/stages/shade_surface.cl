@@ -19,7 +19,10 @@ inline float3 zk_phong(float3 n, float3 v, float3 l, float3 e, float3 kd_c, floa
   if (!(ndl > 0.0f)) return (float3)(0.0f);
   const float3 r = 2.0f * ndl * n - l; /* reflect(-L, N) */
   const float rdv = dot(r, v);
-  const float spec = ks > 0.0f && rdv > 0.0f ? ks * pow(rdv, shininess) : 0.0f; /* pow is dear */
+  /* rdv^shininess as exp2(shininess · log2 rdv): PoCL's pow works in extended precision and
+   * cost this kernel 15 % of its instructions (callgrind, the terrain demo); the error here
+   * is a few ulp times the shininess, far below a pixel's 8 bits. */
+  const float spec = ks > 0.0f && rdv > 0.0f ? ks * exp2(shininess * log2(rdv)) : 0.0f;
   return e * (kd_c * ndl + (float3)(spec)); /* specular in the light's colour */
 }
 

@@ -423,9 +423,13 @@ TEST_CASE("renderer: the glossy cone's rays are uniform in its solid angle, of t
   CHECK(render_with_ball(0.32, gloss) == Approx(0.0).margin(1e-6));
 }
 
+// render() with first_sample k draws sample k as a frame of N samples draws it: the N
+// one-sample images are exactly its parts. Each is resolved on its own (the sum × 2^-24 as a
+// float), which is exact while a pixel stays below 1, so their fixed-point sums come back
+// exactly and resolve's arithmetic on their total must give the N-sample image bit for bit.
 TEST_CASE("renderer: N jittered samples are the mean of the N one-sample images with the same seeds", "[cl]") {
   Scene scene;
-  scene.materials.push_back(phong_material({0.8f, 0.6f, 0.4f}, 0.9f, 0.4f, 25.0f));
+  scene.materials.push_back(phong_material({0.8f, 0.6f, 0.4f}, 0.8f, 0.2f, 25.0f));
   scene.spheres.push_back({"ball", "", Vec3(0.0f), 1.0f, 1});
   scene.spheres.push_back({"small", "", Vec3(1.2f, 0.8f, 0.5f), 0.3f, 1});
   Light light;
@@ -437,22 +441,217 @@ TEST_CASE("renderer: N jittered samples are the mean of the N one-sample images 
   s.samples_per_pixel = 4;
   Renderer renderer(test_cl_context(), scene);
   const std::vector<float> all = renderer.render(s);
-  std::vector<double> mean(all.size(), 0.0);
+  std::vector<double> sums(all.size(), 0.0);  // integers below 2^53: exact
   s.samples_per_pixel = 1;
   s.jitter = true;  // sample 0 jittered as in the four-sample frame
   for (int k = 0; k < 4; ++k) {
     s.first_sample = k;
     const std::vector<float> one = renderer.render(s);
-    for (size_t i = 0; i < one.size(); ++i) mean[i] += 0.25 * one[i];
+    for (size_t i = 0; i < one.size(); ++i) {
+      REQUIRE(one[i] >= 0.0f);
+      REQUIRE(one[i] < 1.0f);  // else the float lost bits of the sum
+      sums[i] += static_cast<double>(one[i]) * ZK_FIXED_ONE;
+    }
   }
+  const float scale = 1.0f / (ZK_FIXED_ONE * 4.0f);  // as resolve.cl computes it
+  size_t differ = 0;
+  for (size_t i = 0; i < all.size(); ++i) differ += all[i] != static_cast<float>(sums[i]) * scale;
+  CHECK(differ == 0);
   size_t edges = 0;  // pixels whose samples disagree: the anti-aliased outline
-  for (size_t i = 0; i < all.size(); ++i) {
-    CAPTURE(i);
-    CHECK(all[i] == Approx(mean[i]).margin(1e-6));  // the fixed-point sums round each sample to 2^-24
-  }
   s.first_sample = 0;
   s.jitter = false;
   const std::vector<float> centre = renderer.render(s);  // one sample, through the pixel centres
   for (size_t i = 0; i < all.size(); ++i) edges += std::fabs(centre[i] - all[i]) > 0.05f;
   CHECK(edges > 20);
+}
+
+namespace {
+
+// Every random stream in one scene: a rectangle light (its samples: soft shadows), a glossy
+// floor (the cone's rays), outlines (the pixel jitter), with a sphere placed by an instance
+// (moving content) and a refracting ball (depth).
+Scene progressive_scene() {
+  Scene scene;
+  Material floor = phong_material({0.7f, 0.7f, 0.6f}, 0.7f, 0.2f, 20.0f);
+  floor.kr = MaterialParam::value(0.4f);
+  floor.gloss = MaterialParam::value(0.15f);
+  scene.materials.push_back(floor);
+  scene.materials.push_back(phong_material({0.9f, 0.3f, 0.2f}, 0.9f, 0.5f, 40.0f));
+  Material glass = phong_material(Vec3(1.0f), 0.1f, 0.3f, 60.0f);
+  glass.kt = MaterialParam::value(0.8f);
+  glass.ior = MaterialParam::value(1.5f);
+  scene.materials.push_back(glass);
+  scene.meshes.push_back(floor_quad(4.0f, 1));
+  scene.spheres.push_back({"ball", "", Vec3(-0.7f, 0.7f, 0.0f), 0.7f, 2});
+  scene.spheres.push_back({"glass", "", Vec3(1.0f, 0.5f, 0.6f), 0.5f, 3});
+  scene.sub_scenes.push_back({"moving", {}, {{"small", "", Vec3(0.0f), 0.35f, 2}}});
+  scene.instances.push_back({"small", 0, glm::translate(glm::mat4(1.0f), glm::vec3(0.4f, 0.35f, 1.4f)), -1});
+  Light area;
+  area.type = LightType::kRectangle;
+  area.position = {0.5f, 3.0f, 0.5f};
+  area.edge_u = {1.5f, 0, 0};
+  area.edge_v = {0, 0, 1.5f};  // edge_u × edge_v = -y: it lights downwards
+  area.samples = 3;
+  scene.lights.push_back(area);
+  scene.camera.position = {0, 2.5f, 5};
+  scene.camera.forward = glm::normalize(Vec3(0, -2.5f, -5));
+  scene.camera.up = glm::normalize(glm::cross(glm::cross(scene.camera.forward, Vec3(0, 1, 0)), scene.camera.forward));
+  return scene;
+}
+
+RenderSettings progressive_settings() {
+  RenderSettings s;
+  s.width = 40;
+  s.height = 30;
+  s.seed = 5;
+  s.max_depth = 3;
+  s.glossy_samples = 4;
+  s.ambient = Vec3(0.1f);
+  s.background = Vec3(0.2f, 0.3f, 0.4f);
+  return s;
+}
+
+// Pixel values (floats) that are not equal, compared with == one by one.
+size_t count_differing(const std::vector<float>& a, const std::vector<float>& b) {
+  REQUIRE(a.size() == b.size());
+  size_t n = 0;
+  for (size_t i = 0; i < a.size(); ++i) n += !(a[i] == b[i]);
+  return n;
+}
+
+}  // namespace
+
+TEST_CASE("renderer: progressive frames of 1 and of 2 samples add up to one frame of 4, bit for bit", "[cl]") {
+  const Scene scene = progressive_scene();
+  RenderSettings s = progressive_settings();
+  Renderer renderer(test_cl_context(), scene);
+  s.samples_per_pixel = 4;
+  const std::vector<float> all = renderer.render(s);
+  CHECK(renderer.accumulated_samples() == 0);  // render() is no progressive frame
+
+  for (const int per_frame : {1, 2}) {
+    CAPTURE(per_frame);
+    renderer.reset_accumulation();
+    s.samples_per_pixel = per_frame;
+    std::vector<float> image, first;
+    for (int f = 0; f < 4 / per_frame; ++f) {
+      // As a demo does every frame: the same camera, lights and instances again restart nothing.
+      renderer.set_camera(scene.camera);
+      renderer.set_lights(scene.lights);
+      renderer.set_instances(scene.instances);
+      image = renderer.accumulate(s);
+      CHECK(renderer.accumulated_samples() == (f + 1) * per_frame);
+      if (f == 0) first = image;
+    }
+    CHECK(count_differing(image, all) == 0);
+    // The first frame alone is another image: its samples are not the four's mean.
+    CHECK(count_differing(first, all) > all.size() / 4);
+  }
+
+  // Frames of different sizes (1 + 3) and another tile size add up the same.
+  renderer.reset_accumulation();
+  s.samples_per_pixel = 1;
+  renderer.accumulate(s);
+  s.samples_per_pixel = 3;
+  s.tile_size = 8;
+  CHECK(count_differing(renderer.accumulate(s), all) == 0);
+  CHECK(renderer.accumulated_samples() == 4);
+}
+
+TEST_CASE("renderer: progressive refinement starts again when the camera, a light, the instances or a setting change", "[cl]") {
+  ClContext& cl = test_cl_context();
+  const Scene scene = progressive_scene();
+  RenderSettings s = progressive_settings();
+  s.samples_per_pixel = 1;
+  Renderer renderer(cl, scene);
+  // What a restarted frame must be: a fresh renderer's first progressive frame.
+  auto fresh = [&](const Scene& changed, const RenderSettings& settings) {
+    Renderer r(cl, changed);
+    return r.accumulate(settings);
+  };
+  auto accumulate_three = [&] {
+    for (int f = 0; f < 3; ++f) renderer.accumulate(s);
+    REQUIRE(renderer.accumulated_samples() == 3);
+  };
+
+  SECTION("the camera") {
+    accumulate_three();
+    Scene moved = scene;
+    moved.camera.position.x += 0.01f;
+    renderer.set_camera(moved.camera);
+    const std::vector<float> image = renderer.accumulate(s);
+    CHECK(renderer.accumulated_samples() == 1);
+    CHECK(count_differing(image, fresh(moved, s)) == 0);
+    renderer.accumulate(s);
+    CHECK(renderer.accumulated_samples() == 2);  // and it goes on from there
+  }
+  SECTION("a light") {
+    accumulate_three();
+    Scene moved = scene;
+    moved.lights[0].color = Vec3(0.9f, 1.0f, 1.0f);
+    renderer.set_lights(moved.lights);
+    const std::vector<float> image = renderer.accumulate(s);
+    CHECK(renderer.accumulated_samples() == 1);
+    CHECK(count_differing(image, fresh(moved, s)) == 0);
+  }
+  SECTION("an instance") {
+    accumulate_three();
+    Scene moved = scene;
+    moved.instances[0].world_from_object = glm::translate(moved.instances[0].world_from_object, glm::vec3(0.0f, 0.01f, 0.0f));
+    renderer.set_instances(moved.instances);
+    const std::vector<float> image = renderer.accumulate(s);
+    CHECK(renderer.accumulated_samples() == 1);
+    CHECK(count_differing(image, fresh(moved, s)) == 0);
+  }
+  SECTION("a setting, but not how many samples a frame draws or the tile size") {
+    accumulate_three();
+    s.samples_per_pixel = 2;
+    s.tile_size = 16;
+    renderer.accumulate(s);
+    CHECK(renderer.accumulated_samples() == 5);
+    RenderSettings changed = s;
+    for (int which = 0; which < 6; ++which) {
+      CAPTURE(which);
+      changed = s;
+      switch (which) {
+        case 0: changed.seed = 6; break;
+        case 1: changed.max_depth = 2; break;
+        case 2: changed.glossy_samples = 5; break;
+        case 3: changed.ambient = Vec3(0.11f); break;
+        case 4: changed.min_weight = 0.01f; break;
+        case 5: changed.width = 41; break;
+      }
+      renderer.accumulate(s);  // back to s (after the previous case: a restart)
+      renderer.accumulate(s);
+      REQUIRE(renderer.accumulated_samples() > 2);
+      const std::vector<float> image = renderer.accumulate(changed);
+      CHECK(renderer.accumulated_samples() == 2);
+      CHECK(count_differing(image, fresh(scene, changed)) == 0);
+    }
+  }
+  SECTION("render() in between") {
+    accumulate_three();
+    renderer.render(s);
+    CHECK(count_differing(renderer.accumulate(s), fresh(scene, s)) == 0);
+    CHECK(renderer.accumulated_samples() == 1);
+  }
+}
+
+TEST_CASE("renderer: reflected, refracted and shadow queues sorted before tracing give the same image, bit for bit",
+          "[cl]") {
+  // The progressive scene: an area light's shadow rays, glossy and mirror rays, a glass ball
+  // and an instance. Sorting only changes which packet a ray is traced in.
+  const Scene scene = progressive_scene();
+  RenderSettings s = progressive_settings();
+  s.samples_per_pixel = 2;
+  Renderer renderer(test_cl_context(), scene);
+  RenderStats given_stats, sorted_stats;
+  const std::vector<float> given = renderer.render(s, &given_stats);
+  renderer.set_ray_order(RayTracer::Order::kSorted);
+  const std::vector<float> sorted = renderer.render(s, &sorted_stats);
+  CHECK(count_differing(given, sorted) == 0);
+  CHECK(given_stats.secondary_rays > 1000);
+  CHECK(sorted_stats.secondary_rays == given_stats.secondary_rays);
+  CHECK(given_stats.stage_ms[static_cast<int>(Stage::kReorderRays)] == 0.0);
+  CHECK(sorted_stats.stage_ms[static_cast<int>(Stage::kReorderRays)] > 0.0);  // the sort ran
 }

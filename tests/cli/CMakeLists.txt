@@ -171,3 +171,8 @@ endif()
 # The layer order the build enforces (tools/check_layers.cmake) refuses what it should.
 add_test(NAME "cli: layers: an upward include and an include cycle fail the check"
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_layers_test.sh ${PROJECT_SOURCE_DIR})
+
+add_test(NAME "cli: startup: OpenImageIO only when a format needs it" COMMAND bash
+  ${CMAKE_CURRENT_SOURCE_DIR}/startup_libraries_test.sh ${ZRAK_BIN} ${CMAKE_CURRENT_BINARY_DIR}/startup)
+set_tests_properties("cli: startup: OpenImageIO only when a format needs it" PROPERTIES
+  ENVIRONMENT "ZRAK_CACHE_DIR=${CMAKE_BINARY_DIR}/test-kernel-cache")

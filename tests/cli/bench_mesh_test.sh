@@ -7,6 +7,9 @@
 #   Mtris/s, primary, shadow, incoh. Mrays/s, each figure a positive finite number (embree-16
 #   has no build), build Mtris/s = triangles / build ms / 1000 and zrak/embree-1 = the
 #   ratio of the two figures (within the table's rounding);
+# - with --sort (always given here): rows "shadow sorted" and "incoh. sorted" as the others;
+# - the packet lanes lines (packet widths above 1): "P% busy over V visits per packet; N lanes
+#   went on alone", 0 < P <= 100, V > 0, one per ray set;
 # - with Embree, the agreement lines: "P% (D of N differ)" for zrak and for Embree's 16-ray
 #   packets against Embree's 1-ray queries, N the set's ray count, P = 100 (N − D) / N,
 #   P ≥ 99.9.
@@ -14,7 +17,7 @@ set -uo pipefail
 source "$(dirname "$0")/lib.sh"
 zrak=$1; mesh=$2; size=$3; mode=$4
 
-args=(bench --mesh "$mesh" --size "$size" --runs 1)
+args=(bench --mesh "$mesh" --size "$size" --runs 1 --sort)
 [ "$mode" = embree ] && args+=(--embree)
 out=$("$zrak" "${args[@]}" 2>&1) || fail "zrak ${args[*]} exited $?: $out"
 echo "$out"
@@ -61,6 +64,15 @@ awk -v size="$size" -v mode="$mode" '
     if (got != want) bad("table columns \"" got "\", expected \"" want "\"")
     in_table = 1; next
   }
+  /^packet lanes \([0-9]+ per packet\)/ { in_table = 0; in_lanes = 1; next }
+  in_lanes && /^(primary|shadow|incoh\.) / {
+    if (!match($0, /^[a-z.]+ +[0-9.]+% busy over [0-9.]+ visits per packet; [0-9]+ lanes went on alone$/))
+      bad("packet lanes line: " $0)
+    busy = $2 + 0; if (!(busy > 0 && busy <= 100)) bad("busy " $2 ": " $0)
+    if (!($5 + 0 > 0)) bad("no visits: " $0)
+    if (lanes_seen[$1]++) bad("packet lanes for " $1 " twice")
+    next
+  }
   in_table && /^(build|primary|shadow|incoh\.) / {
     label = $1 " " $2
     if (seen[label]++) bad("row " label " twice")
@@ -83,7 +95,7 @@ awk -v size="$size" -v mode="$mode" '
     }
     next
   }
-  /^agreement on the same rays/ { in_table = 0; in_agreement = 1; next }
+  /^agreement on the same rays/ { in_table = 0; in_lanes = 0; in_agreement = 1; next }
   in_agreement && /^ +zrak vs embree-1 +embree-16 vs embree-1$/ { agreement_header = 1; next }
   in_agreement && /^(primary|shadow|incoh\.) / {
     set = $1
@@ -106,8 +118,9 @@ awk -v size="$size" -v mode="$mode" '
   END {
     if (failed) exit 1
     if (!("primary" in rays)) { print "FAIL: no rays line"; exit 1 }
-    split("build ms|build Mtris/s|primary Mrays/s|shadow Mrays/s|incoh. Mrays/s", rows, "|")
-    for (r = 1; r <= 5; r++) if (!(rows[r] in seen)) { print "FAIL: no table row " rows[r]; exit 1 }
+    split("build ms|build Mtris/s|primary Mrays/s|shadow Mrays/s|shadow sorted|incoh. Mrays/s|incoh. sorted", rows, "|")
+    for (r = 1; r <= 7; r++) if (!(rows[r] in seen)) { print "FAIL: no table row " rows[r]; exit 1 }
+    if (length(lanes_seen) != 3 && length(lanes_seen) != 0) { print "FAIL: packet lanes for " length(lanes_seen) " sets"; exit 1 }
     # The rate row is the time row inverted: triangles / ms / 1000 (3 significant digits).
     rate = (triangles - degenerate) / zrak["build ms"] / 1000
     if (!near(zrak["build Mtris/s"], rate, 0.03, 0.006)) {

@@ -6,6 +6,11 @@
 #             window's pixels) exist, are not black, and differ.
 #   headless: 30 frames with --headless; passes when OUT/frames.csv has a header and 30 rows
 #             and OUT/frame_0000.png … frame_0029.png exist.
+#   progressive: headless progressive refinement. With the animation paused at frame 0,
+#             8 frames of --progressive 1 print 8 samples and the CSV's samples column counts
+#             1 … 8; their last frame is, pixel for pixel, the one frame of --progressive 8 and
+#             not their first (1 sample); with the animation running every frame restarts (1
+#             sample each); without the flag headless frames do not accumulate.
 #   nodisplay: the window mode without DISPLAY: one message suggesting --headless, exit 1.
 # EXTRA ARGS go to the demo (e.g. --gl 2.1).
 set -uo pipefail
@@ -67,6 +72,40 @@ case "$mode" in
     done
     echo "  $csv: 30 rows; 30 PNGs"
     ;;
+  progressive)
+    command -v oiiotool >/dev/null || fail "oiiotool not found (apt-get install openimageio-tools)"
+    printf 'frame 0 key Space   # pause the animation: nothing moves from frame 0 on\n' > "$out/still.txt"
+    # samples_column CSV: the last column of every row, space-separated.
+    samples_column() { awk -F, 'NR > 1 { printf "%s%s", sep, $NF; sep = " " } END { print "" }' "$1"; }
+    run() {  # run DIR ARGS...: the demo headless into OUT/DIR; its output in $log
+      local dir=$1
+      shift
+      log=$("$bin" --headless --out "$out/$dir" --size 64x48 "$@" 2>&1)
+      rc=$?
+      echo "$log"
+      [ "$rc" -eq 0 ] || fail "$dir: exit $rc"
+    }
+    run still --frames 8 --progressive 1 --script "$out/still.txt" "$@"
+    grep -q "progressive refinement: 8 samples per pixel in the last frame" <<<"$log" || fail "still: 8 samples not printed"
+    [ "$(samples_column "$out/still/frames.csv")" = "1 2 3 4 5 6 7 8" ] ||
+      fail "still: samples column '$(samples_column "$out/still/frames.csv")', expected 1 … 8"
+    run passes --frames 1 --progressive 8 --script "$out/still.txt" "$@"
+    grep -q "progressive refinement: 8 samples per pixel in the last frame" <<<"$log" || fail "passes: 8 samples not printed"
+    oiiotool "$out/still/frame_0007.png" "$out/passes/frame_0000.png" --diff >/dev/null 2>&1 ||
+      fail "8 still frames of one pass differ from one frame of 8 passes"
+    if oiiotool "$out/still/frame_0000.png" "$out/still/frame_0007.png" --diff >/dev/null 2>&1; then
+      fail "8 accumulated samples look like 1: frame_0007.png is frame_0000.png"
+    fi
+    echo "  8 still frames = 1 frame of 8 passes, and not 1 sample"
+    run moving --frames 4 --progressive 1 "$@"
+    grep -q "progressive refinement: 1 sample per pixel in the last frame" <<<"$log" || fail "moving: accumulated"
+    [ "$(samples_column "$out/moving/frames.csv")" = "1 1 1 1" ] ||
+      fail "moving: samples column '$(samples_column "$out/moving/frames.csv")': the animation did not restart it"
+    run off --frames 3 --script "$out/still.txt" "$@"
+    ! grep -q "progressive refinement" <<<"$log" || fail "off: progressive refinement without --progressive"
+    [ "$(samples_column "$out/off/frames.csv")" = "1 1 1" ] || fail "off: headless frames accumulated by default"
+    echo "  the animation restarts it; headless is off by default"
+    ;;
   nodisplay)
     err=$(env -u DISPLAY -u WAYLAND_DISPLAY "$bin" --frames 1 --out "$out" "$@" 2>&1 >/dev/null)
     rc=$?
@@ -75,6 +114,6 @@ case "$mode" in
     grep -q "cannot open a window.*--headless" <<<"$err" || fail "no clear message: $err"
     echo "ok (exit $rc): $err"
     ;;
-  *) fail "unknown mode '$mode' (window, headless, nodisplay)" ;;
+  *) fail "unknown mode '$mode' (window, headless, progressive, nodisplay)" ;;
 esac
 echo PASS

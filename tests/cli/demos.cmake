@@ -8,8 +8,11 @@ foreach(demo terrain driving robot)
     COMMAND bash ${ZRAK_DEMO_TEST_SH} window $<TARGET_FILE:zrak-${demo}> ${CMAKE_CURRENT_BINARY_DIR}/demo-${demo}-window)
   add_test(NAME "demo: ${demo}: headless, 30 frames"
     COMMAND bash ${ZRAK_DEMO_TEST_SH} headless $<TARGET_FILE:zrak-${demo}> ${CMAKE_CURRENT_BINARY_DIR}/demo-${demo}-headless)
+  add_test(NAME "demo: ${demo}: headless progressive refinement, 8 still frames = 8 samples"
+    COMMAND bash ${ZRAK_DEMO_TEST_SH} progressive $<TARGET_FILE:zrak-${demo}> ${CMAKE_CURRENT_BINARY_DIR}/demo-${demo}-progressive)
   set_tests_properties("demo: ${demo}: window, 60 frames, light type changes the frame"
-    "demo: ${demo}: headless, 30 frames" PROPERTIES ENVIRONMENT "${ZRAK_DEMO_TEST_ENV}" PASS_REGULAR_EXPRESSION "PASS")
+    "demo: ${demo}: headless, 30 frames" "demo: ${demo}: headless progressive refinement, 8 still frames = 8 samples"
+    PROPERTIES ENVIRONMENT "${ZRAK_DEMO_TEST_ENV}" PASS_REGULAR_EXPRESSION "PASS")
 endforeach()
 # The OpenGL 2.1 path (a compatibility context, ImGui's OpenGL2 backend).
 add_test(NAME "demo: terrain: window on OpenGL 2.1"

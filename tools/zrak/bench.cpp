@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <fstream>
 #include <optional>
+#include <random>
 #include <string>
 #include <thread>
 #include <utility>
@@ -67,6 +68,7 @@ struct RaySet {
   const char* label;  // first column of the table
   std::vector<DevRay> rays;
   bool occlusion;     // any-hit queries (shadow rays); closest-hit otherwise
+  bool also_sorted = false;  // a second zrak row: the same rays sorted on the device first (timed)
 };
 
 // One line of the table: a figure per engine. Build rows are times (lower is better), ray
@@ -80,6 +82,8 @@ struct Row {
 struct RayResults {
   Row row;
   Agreement zrak_vs_embree1, embree16_vs_embree1;
+  RayTracer::LaneStats lanes;  // zrak's packets on this set
+  std::optional<Summary> sorted;  // zrak on the same rays sorted first (--sort)
 };
 
 // The build row as a rate, Mtris/s (higher is better): the same runs, inverted.
@@ -92,13 +96,30 @@ Row build_rate(const Row& build_ms, size_t triangles) {
   return {"build   Mtris/s", false, invert(build_ms.zrak), invert(build_ms.embree1), invert(build_ms.embree16)};
 }
 
-Summary time_zrak(RayTracer& tracer, const RaySet& set, int runs, std::vector<zk_u32>& flags) {
+// The timed runs, then one more untimed with the packets' lane counts on. With `sorted`
+// (the set's rays also traced sorted, RayTracer::Order::kSorted), each run times both orders
+// back to back, so that the two rows compare the same moments of a busy machine.
+Summary time_zrak(RayTracer& tracer, const RaySet& set, int runs, std::vector<zk_u32>& flags,
+                  RayTracer::LaneStats& lanes, std::optional<Summary>* sorted = nullptr) {
   tracer.upload_rays(set.rays);
-  const Summary s = measure(runs, [&] {
-    return mrays_per_s(set.rays.size(), set.occlusion ? tracer.run_occluded() : tracer.run_closest());
-  });
+  auto run = [&](RayTracer::Order order) {
+    return mrays_per_s(set.rays.size(), set.occlusion ? tracer.run_occluded(order) : tracer.run_closest(order));
+  };
+  std::vector<double> given_runs, sorted_runs;
+  for (int r = 0; r <= runs; ++r) {  // run 0 warms up
+    const double g = run(RayTracer::Order::kAsGiven);
+    if (r > 0) given_runs.push_back(g);
+    if (!sorted) continue;
+    const double o = run(RayTracer::Order::kSorted);
+    if (r > 0) sorted_runs.push_back(o);
+  }
+  if (sorted) *sorted = summarize(sorted_runs);
+  tracer.set_lane_stats(true);
+  run(RayTracer::Order::kAsGiven);
+  lanes = tracer.lane_stats();
+  tracer.set_lane_stats(false);
   flags = set.occlusion ? tracer.download_occluded() : hit_flags(tracer.download_hits());
-  return s;
+  return summarize(given_runs);
 }
 
 #ifdef ZRAK_HAVE_EMBREE
@@ -211,7 +232,7 @@ int run_bench(const BenchOptions& options) {
   KdTree tree;
   build.zrak = measure(runs, [&] {
     const Clock::time_point start = Clock::now();
-    KdTree built = build_kdtree(mesh);
+    KdTree built = build_kdtree(mesh, options.kd);
     const double ms = ms_since(start);
     tree = std::move(built);
     return ms;
@@ -236,14 +257,20 @@ int run_bench(const BenchOptions& options) {
 
   // The ray sets, secondary rays from zrak's primary hits.
   RayTracer tracer(cl, mesh, tree);
-  std::printf("zrak:      %d ray%s per work item (ZRAK_PACKET_WIDTH overrides)\n", tracer.packet_width(),
-              tracer.packet_width() == 1 ? "" : "s");
+  std::printf("zrak:      %d ray%s per work item (ZRAK_PACKET_WIDTH overrides)%s\n", tracer.packet_width(),
+              tracer.packet_width() == 1 ? "" : "s",
+              options.sort_secondary ? "; \"sorted\" rows: the rays sorted on the device first, the sort timed" : "");
   const Bounds3 bounds = mesh.bounds();
   std::vector<RaySet> sets;
   sets.push_back({"primary Mrays/s", primary_rays(frame_bounds(bounds, options.size, options.size)), false});
   const std::vector<DevHit> primary_hits = tracer.closest(sets[0].rays);
-  sets.push_back({"shadow  Mrays/s", shadow_rays(mesh, sets[0].rays, primary_hits, bench_light_position(bounds)), true});
-  sets.push_back({"incoh.  Mrays/s", incoherent_rays(mesh, sets[0].rays, primary_hits), false});
+  sets.push_back({"shadow  Mrays/s", shadow_rays(mesh, sets[0].rays, primary_hits, bench_light_position(bounds)), true,
+                  options.sort_secondary});
+  sets.push_back({"incoh.  Mrays/s", incoherent_rays(mesh, sets[0].rays, primary_hits), false, options.sort_secondary});
+  if (options.shuffle) {  // the same rays for every engine, in one random order (a fixed seed)
+    std::mt19937 random(12345);
+    for (size_t s = 1; s < sets.size(); ++s) std::shuffle(sets[s].rays.begin(), sets[s].rays.end(), random);
+  }
   std::printf("rays:      primary %zu (closest hit, every pixel), shadow %zu (occlusion), incoh. %zu "
               "(closest hit)\n",
               sets[0].rays.size(), sets[1].rays.size(), sets[2].rays.size());
@@ -257,7 +284,7 @@ int run_bench(const BenchOptions& options) {
     r.row.label = set.label;
     if (!set.rays.empty()) {
       std::vector<zk_u32> zrak_flags;
-      r.row.zrak = time_zrak(tracer, set, runs, zrak_flags);
+      r.row.zrak = time_zrak(tracer, set, runs, zrak_flags, r.lanes, set.also_sorted ? &r.sorted : nullptr);
 #ifdef ZRAK_HAVE_EMBREE
       if (with_embree) {
         std::vector<zk_u32> flags1, flags16;
@@ -278,7 +305,28 @@ int run_bench(const BenchOptions& options) {
   std::printf("%s\n", trim_right(head).c_str());
   print_row(build, with_embree);
   print_row(build_rate(build, mesh.triangle_count() - mesh.degenerate_count), with_embree);
-  for (const RayResults& r : results) print_row(r.row, with_embree);
+  for (const RayResults& r : results) {
+    print_row(r.row, with_embree);
+    if (r.sorted) {  // beside the same Embree figures
+      Row sorted = r.row;
+      sorted.label = r.row.label.substr(0, 7) + " sorted";
+      sorted.zrak = r.sorted;
+      print_row(sorted, with_embree);
+    }
+  }
+  if (tracer.packet_width() > 1) {
+    // How full the packets were: the share of lanes busy at a node visit, over all visits,
+    // and of the lanes that visited a node, how many were finished one by one.
+    std::printf("\npacket lanes (%d per packet): the share busy at a node visit; lanes handed on to walk a subtree "
+                "alone\n",
+                tracer.packet_width());
+    for (const RayResults& r : results)
+      if (r.lanes.visits > 0)
+        std::printf("%s%5.1f%% busy over %.1f visits per packet; %llu lanes went on alone\n",
+                    pad(r.row.label.substr(0, 7), kLabelWidth).c_str(), 100.0 * r.lanes.occupancy(tracer.packet_width()),
+                    double(r.lanes.visits) / double(std::max<uint64_t>(1, r.lanes.packets)),
+                    static_cast<unsigned long long>(r.lanes.alone));
+  }
   if (with_embree) {
     std::printf("zrak/embree-1 is zrak's speed over Embree's (1-ray queries): build = embree ms / zrak ms,\n"
                 "rays = zrak Mrays/s / embree Mrays/s; above 1 means zrak is faster.\n");

@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "host/accel/kdtree.h"
+
 namespace zrak {
 
 struct BenchOptions {
@@ -23,6 +25,9 @@ struct BenchOptions {
   bool embree = false; // also time Embree (when ZRAK_HAVE_EMBREE); otherwise zrak alone
   int runs = 5;        // timed runs per figure, after one warm-up
   std::string device;  // select_device() spec: "" (ZRAK_DEVICE, first GPU, first device), index or name
+  KdBuildOptions kd;   // the tree's SAH constants, to tune them against measured rates
+  bool sort_secondary = false;  // zrak sorts the shadow and incoherent rays (RayTracer::Order)
+  bool shuffle = false;         // the shadow and incoherent rays in a random order
 };
 
 struct SceneBenchOptions {
@@ -31,6 +36,7 @@ struct SceneBenchOptions {
   int depth = 5;
   int runs = 5;
   std::string device;
+  bool sort = false;  // sort reflected/refracted and shadow queues first (Renderer::set_ray_order)
 };
 
 // The renderer's per-stage table for the thesis's three configurations (bench_scene.cpp).

@@ -2,7 +2,8 @@
 // scenes: frames per second at 128², 256², 512², 1024² for tile sizes 8 … 1024 with one
 // point light, and at 512² with an area light and with anti-aliasing. A frame is what the
 // interactive demo does each frame: the demo's update, the top level rebuilt and uploaded,
-// the frame rendered. Printed like the thesis, written as CSV, drawn as a PNG chart.
+// the frame rendered. Printed, written as CSV and drawn as a PNG chart beside the thesis's
+// own figures (tools/zrak/thesis-fps.csv, embedded), with the ratio zrak/thesis.
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -10,10 +11,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
-#include <OpenImageIO/imagebufalgo.h>
 
 #include "demos/common/demo.h"
 #include "host/cl/context.h"
@@ -24,6 +25,7 @@
 #include "tools/zrak/bench.h"
 #include "tools/zrak/bench_stats.h"
 #include "tools/zrak/progress.h"
+#include "tools/zrak/thesis_fps.h"
 
 namespace zrak {
 namespace {
@@ -43,12 +45,28 @@ const char* mode_label(Mode m) {
   return "";
 }
 
+// The thesis's name for the mode (its table's column), as tools/zrak/thesis-fps.csv spells it.
+const char* thesis_mode(Mode m) {
+  switch (m) {
+    case Mode::kPoint: return "point light";
+    case Mode::kArea: return "area light";
+    case Mode::kAntiAliased: return "anti-aliasing";
+  }
+  return "";
+}
+
 struct Measurement {
   std::string demo;
   Mode mode = Mode::kPoint;
   int size = 0, tile = 0;
   Summary fps;
+  std::optional<double> thesis;  // the thesis's FPS for this cell; none where it left it blank
 };
+
+// "2.14": about three significant digits, as format_summary() gives zrak's figures.
+std::string format_ratio(double r) {
+  return r >= 100.0 ? format("%.0f", r) : r >= 10.0 ? format("%.1f", r) : format("%.2f", r);
+}
 
 // The scene's lights as point lights, or as area lights (a point light becomes a rectangle
 // light at its place, with its own edges and samples when it has them, else 1/20 of the
@@ -125,47 +143,43 @@ void bench_demo(ClContext& cl, const std::string& name, const DemoBenchOptions& 
       cli::show_progress(static_cast<double>(++done) / total, name);
       if (tile > c.size) continue;  // one tile covers the image already
       s.tile_size = tile;
-      out->push_back({name, c.mode, c.size, tile, measure_fps(*d, a, renderer, s, lights, o.frames, o.runs, &t)});
+      out->push_back({name, c.mode, c.size, tile, measure_fps(*d, a, renderer, s, lights, o.frames, o.runs, &t),
+                      thesis_fps_table().find(name, thesis_mode(c.mode), c.size, tile)});
     }
   }
 }
 
-// The thesis's table: rows are tile sizes, columns the cases.
+// One row per measured case, in the CSV's order, zrak's figure beside the thesis's. (The
+// thesis's tables have a row per tile size and a column per case; three figures a case would
+// not fit a terminal.)
 void print_tables(const std::vector<Measurement>& m, const std::vector<std::string>& demos, const DemoBenchOptions& o) {
   for (const std::string& demo : demos) {
-    std::printf("\n%s — FPS (median of %d runs of %d frames; ±: every run within that of the median)\n",
+    std::printf("\n%s — FPS (zrak: median of %d runs of %d frames; ±: every run within that of the median)\n",
                 demo.c_str(), o.runs, o.frames);
-    std::printf("  %-6s", "tile");
-    for (const int size : o.sizes) std::printf(" %14s", (std::to_string(size) + "² point").c_str());
-    std::printf(" %14s %14s\n", "512² area", "512² AA 4×");
-    for (const int tile : kTiles) {
-      std::printf("  %-6d", tile);
-      auto cell = [&](Mode mode, int size) {
-        for (const Measurement& x : m)
-          if (x.demo == demo && x.mode == mode && x.size == size && x.tile == tile) {
-            std::printf(" %14s", format_summary(x.fps).c_str());
-            return;
-          }
-        std::printf(" %14s", "-");
-      };
-      for (const int size : o.sizes) cell(Mode::kPoint, size);
-      cell(Mode::kArea, 512);
-      cell(Mode::kAntiAliased, 512);
-      std::printf("\n");
+    // One width less for "zrak FPS": its cells' '±' is two bytes that printf counts as two.
+    std::printf("  %-19s %5s %5s %11s %11s %12s\n", "mode", "size", "tile", "zrak FPS", "thesis FPS", "zrak/thesis");
+    for (const Measurement& x : m) {
+      if (x.demo != demo) continue;
+      std::printf("  %-19s %5d %5d %12s %11s %12s\n", mode_label(x.mode), x.size, x.tile,
+                  format_summary(x.fps).c_str(), x.thesis ? format("%g", *x.thesis).c_str() : "-",
+                  x.thesis ? format_ratio(x.fps.median / *x.thesis).c_str() : "-");
     }
   }
 }
 
 void write_csv(const std::string& path, const std::vector<Measurement>& m) {
-  std::string text = "demo,mode,size,tile,fps_median,fps_min,fps_max\n";
+  // thesis_fps and ratio (zrak's median / the thesis's figure) are empty where the thesis has no figure.
+  std::string text = "demo,mode,size,tile,fps_median,fps_min,fps_max,thesis_fps,ratio\n";
   for (const Measurement& x : m)
-    text += format("%s,%s,%d,%d,%.3f,%.3f,%.3f\n", x.demo.c_str(), mode_label(x.mode), x.size, x.tile, x.fps.median,
-                   x.fps.min, x.fps.max);
+    text += format("%s,%s,%d,%d,%.3f,%.3f,%.3f,%s,%s\n", x.demo.c_str(), mode_label(x.mode), x.size, x.tile,
+                   x.fps.median, x.fps.min, x.fps.max, x.thesis ? format("%g", *x.thesis).c_str() : "",
+                   x.thesis ? format("%.3f", x.fps.median / *x.thesis).c_str() : "");
   write_file_atomic(path, text.data(), text.size());
 }
 
 // FPS against tile size (log₂ axis), one line per resolution (point light), one chart per
-// demo side by side. Labels need a font (fonts-dejavu-core); without one the chart has none.
+// demo side by side; the thesis's figures for the same sizes in the same colours, dashed
+// with hollow squares. Labels need a font (fonts-dejavu-core); without one the chart has none.
 void write_chart(const std::string& path, const std::vector<Measurement>& m, const std::vector<std::string>& demos,
                  const DemoBenchOptions& o) {
   const int panel_w = 420, panel_h = 320, margin = 50;
@@ -185,6 +199,20 @@ void write_chart(const std::string& path, const std::vector<Measurement>& m, con
           plot(static_cast<int>(x0 + f * (x1 - x0)) + dx, static_cast<int>(y0 + f * (y1 - y0)) + dy, c);
     }
   };
+  // 4 pixels on, 4 off: the thesis's lines, told apart from zrak's in black and white too.
+  auto dashed = [&](float x0, float y0, float x1, float y1, const Vec3& c) {
+    const int n = static_cast<int>(std::max(std::fabs(x1 - x0), std::fabs(y1 - y0))) + 1;
+    for (int i = 0; i <= n; ++i) {
+      const float f = static_cast<float>(i) / n;
+      if (i / 4 % 2 == 0) plot(static_cast<int>(x0 + f * (x1 - x0)), static_cast<int>(y0 + f * (y1 - y0)), c);
+    }
+  };
+  auto hollow_square = [&](float x, float y, const Vec3& c) {
+    line(x - 3, y - 3, x + 3, y - 3, c, 1);
+    line(x - 3, y + 3, x + 3, y + 3, c, 1);
+    line(x - 3, y - 3, x - 3, y + 3, c, 1);
+    line(x + 3, y - 3, x + 3, y + 3, c, 1);
+  };
   const Vec3 colours[4] = {{0.85f, 0.2f, 0.2f}, {0.2f, 0.6f, 0.2f}, {0.2f, 0.3f, 0.85f}, {0.6f, 0.3f, 0.7f}};
   struct Label {
     int x, y;
@@ -194,9 +222,20 @@ void write_chart(const std::string& path, const std::vector<Measurement>& m, con
   std::vector<Label> labels;
   for (size_t di = 0; di < demos.size(); ++di) {
     const int ox = static_cast<int>(di) * panel_w;
+    // The thesis's points drawn: its figures at the sizes zrak measured, every tile it has.
+    struct ThesisPoint {
+      int size, tile;
+      double fps;
+    };
+    std::vector<ThesisPoint> thesis;
+    for (const int size : o.sizes)
+      for (const int tile : kTiles)
+        if (const auto fps = thesis_fps_table().find(demos[di], thesis_mode(Mode::kPoint), size, tile))
+          thesis.push_back({size, tile, *fps});
     double top = 1.0;
     for (const Measurement& x : m)
       if (x.demo == demos[di] && x.mode == Mode::kPoint) top = std::max(top, x.fps.median);
+    for (const ThesisPoint& p : thesis) top = std::max(top, p.fps);
     top = std::pow(2.0, std::ceil(std::log2(top)));
     const float x_left = ox + margin, x_right = ox + panel_w - 20, y_bottom = panel_h - 40, y_top = 30;
     auto px = [&](int tile) { return x_left + (x_right - x_left) * static_cast<float>(std::log2(tile / 8.0) / 7.0); };
@@ -226,21 +265,40 @@ void write_chart(const std::string& path, const std::vector<Measurement>& m, con
             line(X - 2, Y, X + 2, Y, c, 4);
             last_x = X, last_y = Y;
           }
+      last_x = -1;
+      for (const ThesisPoint& p : thesis) {
+        if (p.size != o.sizes[si]) continue;
+        const float X = px(p.tile), Y = py(p.fps);
+        if (last_x >= 0) dashed(last_x, last_y, X, Y, c);
+        hollow_square(X, Y, c);
+        last_x = X, last_y = Y;
+      }
       labels.push_back({static_cast<int>(x_right) - 70, 40 + 16 * static_cast<int>(si),
                         std::to_string(o.sizes[si]) + " px", c});
     }
+    // The legend for the two styles, below the sizes' colours (20 pixels further left: the
+    // thesis's label is the longest and would run off the panel).
+    const int legend_y = 40 + 16 * static_cast<int>(o.sizes.size()) + 4;
+    const float sample_x0 = x_right - 120, sample_x1 = x_right - 96;
+    line(sample_x0, legend_y - 4, sample_x1, legend_y - 4, axis, 2);
+    line((sample_x0 + sample_x1) / 2 - 2, legend_y - 4, (sample_x0 + sample_x1) / 2 + 2, legend_y - 4, axis, 4);
+    labels.push_back({static_cast<int>(x_right) - 90, legend_y, "zrak", axis});
+    if (!thesis.empty()) {
+      dashed(sample_x0, legend_y + 12, sample_x1, legend_y + 12, axis);
+      hollow_square((sample_x0 + sample_x1) / 2, legend_y + 12, axis);
+      labels.push_back({static_cast<int>(x_right) - 90, legend_y + 16, "thesis, i7-920", axis});
+    }
   }
-  OIIO::ImageBuf buffer(OIIO::ImageSpec(width, height, 3, OIIO::TypeDesc::FLOAT), rgb.data());
-  OIIO::ImageBuf chart;
-  chart.copy(buffer);
-  bool labelled = true;
+  std::vector<TextLabel> texts;
   for (const Label& l : labels) {
-    const float c[3] = {l.colour.x, l.colour.y, l.colour.z};
-    labelled = labelled && OIIO::ImageBufAlgo::render_text(chart, l.x, l.y, l.text, 13, "DejaVuSans", c);
+    TextLabel t;
+    t.x = l.x, t.y = l.y, t.size = 13, t.text = l.text;
+    t.colour[0] = l.colour.x, t.colour[1] = l.colour.y, t.colour[2] = l.colour.z;
+    texts.push_back(t);
   }
-  if (!labelled) std::fprintf(stderr, "zrak bench: no font for the chart's labels (install fonts-dejavu-core)\n");
-  std::vector<float> pixels(rgb.size());
-  chart.get_pixels(OIIO::ROI(0, width, 0, height, 0, 1, 0, 3), OIIO::TypeDesc::FLOAT, pixels.data());
+  std::vector<float> pixels = rgb;
+  if (!render_text(pixels, width, height, texts, "DejaVuSans"))
+    std::fprintf(stderr, "zrak bench: no font for the chart's labels (install fonts-dejavu-core)\n");
   // Written as colours, not radiance: write_image encodes linear values to sRGB, so decode.
   for (float& v : pixels) v = v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);
   write_image(path, width, height, pixels);
@@ -256,11 +314,18 @@ int run_bench_demos(const DemoBenchOptions& o) {
   std::filesystem::create_directories(o.out_dir);
   check_writable_path(csv);
   check_writable_path(png);
+  thesis_fps_table();  // a malformed embedded table fails now, not after minutes of measuring
   ClContext cl(select_device(o.device));
   std::printf("zrak bench --demos on %s (%s, %u compute units)\n", cl.device().name.c_str(),
               cl.device().platform_name.c_str(), cl.device().compute_units);
   std::vector<Measurement> m;
   for (const std::string& name : demos) bench_demo(cl, name, o, &m);
+  // Said once: the two columns come from different machines and different programs.
+  std::printf("\nthesis FPS: the 2010 thesis's tables (its section 8.4.1), its CPU ray tracer on an %s;\n"
+              "zrak FPS: zrak on %s. zrak/thesis above 1: zrak is faster; '-': the thesis has no figure there.\n"
+              "The thesis gives neither its area-light nor its anti-aliasing sample count; zrak takes a light's own\n"
+              "(else 16) and 4 samples per pixel.\n",
+              kThesisMachine, cl.device().name.c_str());
   print_tables(m, demos, o);
   write_csv(csv, m);
   write_chart(png, m, demos, o);

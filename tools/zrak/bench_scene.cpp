@@ -58,6 +58,7 @@ size_t stage_rays(Stage s, const RenderStats& st, size_t pixels) {
     case Stage::kIntersectAny:
     case Stage::kAccumulate: return st.shadow_rays;
     case Stage::kResolve: return pixels;
+    case Stage::kReorderRays: return st.secondary_rays + st.shadow_rays;
   }
   return 0;
 }
@@ -65,6 +66,7 @@ size_t stage_rays(Stage s, const RenderStats& st, size_t pixels) {
 void bench_config(ClContext& cl, const Scene& base, const Config& c, int size, const SceneBenchOptions& o) {
   const Scene scene = with_lights_of(base, c);
   Renderer renderer(cl, scene);
+  renderer.set_ray_order(o.sort ? RayTracer::Order::kSorted : RayTracer::Order::kAsGiven);
   RenderSettings s = scene.settings;
   s.width = s.height = size;
   s.samples_per_pixel = c.spp;
@@ -93,6 +95,7 @@ void bench_config(ClContext& cl, const Scene& base, const Config& c, int size, c
   }
   for (int i = 0; i < kStageCount; ++i) {
     const Stage st = static_cast<Stage>(i);
+    if (st == Stage::kReorderRays && !o.sort) continue;  // not run
     const size_t n = stage_rays(st, stats, pixels);
     std::printf("  %-22s %14s %11zu %9.2f %5.1f%%\n", stage_name(st), format_summary(per_stage[i]).c_str(), n,
                 per_stage[i].median > 0 ? n / per_stage[i].median * 1e-3 : 0.0,

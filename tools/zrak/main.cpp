@@ -83,6 +83,20 @@ int main(int argc, char** argv) {
   bench_cmd->add_flag("--embree", bench.embree, "Also measure Embree 3 on the same rays");
   bench_cmd->add_option("--runs", bench.runs, "Timed runs per figure (median reported)");
   bench_cmd->add_option("--device", bench.device, "Device index or name substring");
+  bench_cmd->add_option("--kd-intersect-cost", bench.kd.intersect_cost,
+                        "With --mesh: the SAH's cost of a primitive test (a node step costs 1)")
+      ->check(CLI::PositiveNumber);
+  bench_cmd->add_option("--kd-empty-bonus", bench.kd.empty_bonus,
+                        "With --mesh: the SAH's discount for cutting off empty space")
+      ->check(CLI::Range(0.0f, 0.99f));
+  bench_cmd->add_flag("--sort", bench.sort_secondary,
+                      "With --mesh: zrak sorts the shadow and incoherent rays on the device first (timed); with --scene: the "
+                      "reflected/refracted and shadow queues");
+  bench_cmd->add_flag("--shuffle", bench.shuffle,
+                      "With --mesh: shadow and incoherent rays in a random order (as a ray-query user may send them)");
+  bench_cmd->add_option("--kd-max-depth", bench.kd.max_depth,
+                        "With --mesh: the tree's depth limit (0: 8 + 1.3 log2 N)")
+      ->check(CLI::Range(0, ZK_KD_MAX_DEPTH));
 
   CLI11_PARSE(app, argc, argv);
 
@@ -114,6 +128,7 @@ int main(int argc, char** argv) {
       }
       if (!scene_bench.scene.empty()) {
         scene_bench.runs = bench.runs;
+        scene_bench.sort = bench.sort_secondary;
         scene_bench.device = bench.device;
         return zrak::run_bench_scene(scene_bench);
       }

@@ -42,6 +42,7 @@ int run_render(const RenderOptions& o) {
   const Scene scene = load_scene(o.input);
   const auto t1 = Clock::now();
   ClContext cl(select_device(o.device));
+  const auto t_device = Clock::now();
 
   const RenderSettings settings = settings_for(scene, o);
 
@@ -53,6 +54,8 @@ int run_render(const RenderOptions& o) {
     return 0;
   }
 
+  cl.program();  // the kernels, from the cache when they were built before
+  const auto t_kernels = Clock::now();
   Renderer renderer(cl, scene);
   const auto t2 = Clock::now();
   RenderStats stats;
@@ -67,8 +70,10 @@ int run_render(const RenderOptions& o) {
   const size_t rays = stats.camera_rays + stats.secondary_rays + stats.shadow_rays;
   std::printf("zrak render: %s → %s, %dx%d, %d spp, on %s\n", o.input.c_str(), o.out.c_str(), settings.width,
               settings.height, settings.samples_per_pixel, cl.device().name.c_str());
-  std::printf("  load %.1f ms, setup (kd-trees, upload) %.1f ms, frame %.1f ms in %d batch%s, %d shading chunk%s\n",
-              ms_between(t0, t1), ms_between(t1, t2), stats.total_ms, stats.batches, stats.batches == 1 ? "" : "es",
+  std::printf("  load %.1f ms, device %.1f ms, kernels %.1f ms, setup (kd-trees, upload) %.1f ms, frame %.1f ms in "
+              "%d batch%s, %d shading chunk%s\n",
+              ms_between(t0, t1), ms_between(t1, t_device), ms_between(t_device, t_kernels), ms_between(t_kernels, t2),
+              stats.total_ms, stats.batches, stats.batches == 1 ? "" : "es",
               stats.shade_chunks, stats.shade_chunks == 1 ? "" : "s");
   std::printf("  rays: %zu camera, %zu reflected/refracted (to depth %d), %zu shadow; %.2f Mrays/s over the frame's "
               "device time (%.1f ms)\n",
