@@ -59,6 +59,41 @@ int clip_polygon(const Poly& in, int n, Poly& out, float pos) {
   return m;
 }
 
+// The bounds of the polygon's parts x[axis] <= below_max and x[axis] >= above_min: what
+// clip_polygon to each and bounds_of would give, bit for bit (the same vertices and
+// intersections, extended in the same order), without writing the two polygons.
+template <int axis>
+void split_bounds(const Poly& in, int n, float below_max, float above_min, BoxV& below, BoxV& above) {
+  float db[16], da[16];
+  for (int i = 0; i < n; ++i) {
+    db[i] = below_max - in.v[i][axis];
+    da[i] = in.v[i][axis] - above_min;
+  }
+  BoxV b = empty_box(), a = empty_box();
+  const auto extend = [](BoxV& r, F4 v) {
+    r.lo = v < r.lo ? v : r.lo;
+    r.hi = r.hi < v ? v : r.hi;
+  };
+  for (int i = 0; i < n; ++i) {
+    const int j = i + 1 == n ? 0 : i + 1;
+    const F4 p = in.v[i];
+    if (db[i] >= 0.0f) extend(b, p);
+    if ((db[i] > 0.0f && db[j] < 0.0f) || (db[i] < 0.0f && db[j] > 0.0f)) {
+      F4 x = p + (in.v[j] - p) * splat(db[i] / (db[i] - db[j]));
+      x[axis] = below_max;
+      extend(b, x);
+    }
+    if (da[i] >= 0.0f) extend(a, p);
+    if ((da[i] > 0.0f && da[j] < 0.0f) || (da[i] < 0.0f && da[j] > 0.0f)) {
+      F4 x = p + (in.v[j] - p) * splat(da[i] / (da[i] - da[j]));
+      x[axis] = above_min;
+      extend(a, x);
+    }
+  }
+  below = b;
+  above = a;
+}
+
 // Returns -1 when the polygon lies inside the plane (then `out` is not written).
 int clip_plane(int k, const Poly& in, int n, Poly& out, float pos) {
   switch (k) {
@@ -84,16 +119,15 @@ int clip_planes(const Planes& planes, int k_begin, int k_end, Poly*& cur, Poly*&
   return n;
 }
 
-// The polygon's bounds (Bounds3::extend vertex by vertex) cut to `box`; empty without vertices.
-BoxV bounds_of(const Poly& poly, int n, const BoxV& box) {
-  if (n <= 0) return empty_box();
+// The polygon's bounds (Bounds3::extend vertex by vertex); empty without vertices.
+BoxV bounds_of(const Poly& poly, int n) {
   BoxV r = empty_box();
   for (int i = 0; i < n; ++i) {
     const F4 v = poly.v[i];
     r.lo = v < r.lo ? v : r.lo;
     r.hi = r.hi < v ? v : r.hi;
   }
-  return intersect(r, box);
+  return r;
 }
 
 // The triangle as a polygon, and its bounds (Bounds3::extend by a, b, c).
@@ -109,31 +143,26 @@ BoxV start_poly(Poly& p, const Vec3& a, const Vec3& b, const Vec3& c) {
   return whole;
 }
 
-bool same_bits(float x, float y) {
-  uint32_t a, b;
-  std::memcpy(&a, &x, 4);
-  std::memcpy(&b, &y, 4);
-  return a == b;
-}
 
 }  // namespace
 
-void clip_triangle_pair(const TriVerts& t, const BoxV& box1, const BoxV& box2, BoxV& r1, BoxV& r2) {
-  Poly buf0, buf1, buf2, buf3;
+void clip_triangle_split(const TriVerts& t, const BoxV& box, int axis, float below_max, float above_min, BoxV& below,
+                         BoxV& above) {
+  Poly buf0, buf1;
   const BoxV whole = start_poly(buf0, t.v[0], t.v[1], t.v[2]);
-  const Planes p1(box1, whole), p2(box2, whole);
-  int shared = 0;
-  while (shared < 6 && same_bits(p1.pos[shared], p2.pos[shared])) ++shared;
-  // The shared planes (the same positions; whether they cut depends on the triangle alone).
+  const Planes planes(box, whole);
   Poly *cur = &buf0, *next = &buf1;
-  const int n = clip_planes(p1, 0, shared, cur, next, 3);
-  // The second box goes on from a copy of the shared part.
-  Poly *cur2 = &buf2, *next2 = &buf3;
-  for (int i = 0; i < n; ++i) cur2->v[i] = cur->v[i];
-  const int n1 = clip_planes(p1, shared, 6, cur, next, n);
-  const int n2 = clip_planes(p2, shared, 6, cur2, next2, n);
-  r1 = bounds_of(*cur, n1, box1);
-  r2 = bounds_of(*cur2, n2, box2);
+  const int n = clip_planes(planes, 0, 6, cur, next, 3);
+  if (n <= 0) {
+    below = above = empty_box();
+    return;
+  }
+  // The two sides of the split plane from the one clipped polygon, in one pass.
+  switch (axis) {
+    case 0: return split_bounds<0>(*cur, n, below_max, above_min, below, above);
+    case 1: return split_bounds<1>(*cur, n, below_max, above_min, below, above);
+    default: return split_bounds<2>(*cur, n, below_max, above_min, below, above);
+  }
 }
 
 }  // namespace kd
@@ -146,7 +175,7 @@ Bounds3 clip_triangle_bounds(const Vec3& a, const Vec3& b, const Vec3& c, const 
   const Planes planes(box_v, start_poly(buf0, a, b, c));
   Poly *cur = &buf0, *next = &buf1;
   const int n = clip_planes(planes, 0, 6, cur, next, 3);
-  return n > 0 ? to_bounds(bounds_of(*cur, n, box_v)) : Bounds3{};
+  return n > 0 ? to_bounds(intersect(bounds_of(*cur, n), box_v)) : Bounds3{};
 }
 
 }  // namespace zrak

@@ -13,10 +13,12 @@ struct TriVerts {
   Vec3 v[3];
 };
 
-// The bounds of triangle t clipped to box1 and to box2 (empty boxes where it misses), as
-// clip_triangle_bounds gives them: the planes the two boxes share before the first that
-// differs are applied once (the children of a split share all planes of the axes before
-// the split axis).
-void clip_triangle_pair(const TriVerts& t, const BoxV& box1, const BoxV& box2, BoxV& r1, BoxV& r2);
+// A straddling triangle's parts on the two sides of a split: t clipped to `box`, then to
+// x[axis] <= below_max (`below`) and to x[axis] >= above_min (`above`); the bounds of each
+// part, empty where it has none. Clipping once to the box the two parts share and then to
+// one plane each costs about half of clipping to each child's box (the shared planes are
+// applied once, whatever the split axis).
+void clip_triangle_split(const TriVerts& t, const BoxV& box, int axis, float below_max, float above_min, BoxV& below,
+                         BoxV& above);
 
 }  // namespace zrak::kd

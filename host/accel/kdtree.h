@@ -12,14 +12,16 @@
 //   exact_below                     nodes with fewer references sweep all exact split
 //                                   candidates; bigger ones use binned SAH
 //   bins                            bins per axis for the binned nodes
-//   parallel                        build subtrees on all cores
+//   parallel                        build on all cores (the tree is the same either way)
 //
 // Nodes use the 8-byte device layout DevKdNode directly: the CPU reference then walks the
 // very bytes the device gets, and flattening copies nothing
 // (docs/architecture.md, "Device records").
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -73,6 +75,12 @@ KdTree build_kdtree(const Mesh& mesh, const std::vector<Sphere3>& spheres, const
 Bounds3 clip_triangle_bounds(const Vec3& a, const Vec3& b, const Vec3& c, const Bounds3& box);
 
 std::string format_stats(const KdBuildStats& s);
+
+// Runs job(0) … job(count-1) on the kd-tree builder's worker threads (one per core, the
+// caller among them) and returns when all are done, rethrowing the first exception a job
+// threw. Trees built inside the jobs share those threads: many small trees build side by
+// side, and a big one still gets every core that is free.
+void run_in_parallel(size_t count, const std::function<void(size_t)>& job);
 
 // --- CPU reference traversal (kdtree_traverse.cpp) ----------------------------------------
 // The same front-to-back stack traversal as kernels/lib/kdtree_traverse.cl, over the

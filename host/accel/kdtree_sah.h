@@ -50,13 +50,33 @@ struct SahEval {
   // would be empty (the plane outside the node) has no area.
   template <typename T>
   void child_probabilities(int axis, T pos, T& below, T& above) const {
+    // One body per axis, so that the extents stay in registers (an array indexed by a
+    // run-time axis lives in memory).
+    switch (axis) {
+      case 0: return child_probabilities_on<0>(pos, below, above);
+      case 1: return child_probabilities_on<1>(pos, below, above);
+      default: return child_probabilities_on<2>(pos, below, above);
+    }
+  }
+
+  template <int axis, typename T>
+  void child_probabilities_on(T pos, T& below, T& above) const {
     const T lo_t = broadcast<T>(lo[axis]), hi_t = broadcast<T>(hi[axis]);
-    T eb[3] = {broadcast<T>(ext[0]), broadcast<T>(ext[1]), broadcast<T>(ext[2])};
-    T ea[3] = {eb[0], eb[1], eb[2]};
-    eb[axis] = pos - lo_t;
-    ea[axis] = hi_t - pos;
-    const T area_b = lo_t > pos ? T{} : box_area(eb[0], eb[1], eb[2]);
-    const T area_a = pos > hi_t ? T{} : box_area(ea[0], ea[1], ea[2]);
+    const T e0 = broadcast<T>(ext[0]), e1 = broadcast<T>(ext[1]), e2 = broadcast<T>(ext[2]);
+    const T b = pos - lo_t, a = hi_t - pos;
+    T area_b, area_a;
+    if (axis == 0) {
+      area_b = box_area(b, e1, e2);
+      area_a = box_area(a, e1, e2);
+    } else if (axis == 1) {
+      area_b = box_area(e0, b, e2);
+      area_a = box_area(e0, a, e2);
+    } else {
+      area_b = box_area(e0, e1, b);
+      area_a = box_area(e0, e1, a);
+    }
+    area_b = lo_t > pos ? T{} : area_b;
+    area_a = pos > hi_t ? T{} : area_a;
     below = area_b * inv_area;
     above = area_a * inv_area;
   }

@@ -43,13 +43,14 @@ std::vector<SceneGeometry> bake_all(const Scene& scene) {
   return out;
 }
 
+// Every tree at once on the kd-tree builder's threads (the static geometry's first): many
+// small sub-scenes build side by side, and the big tree gets the cores they leave free.
 std::vector<SubSceneAccel> build_accels(const std::vector<SceneGeometry>& geometry,
                                         std::vector<KdBuildStats>* stats) {
-  std::vector<SubSceneAccel> out;
-  for (const SceneGeometry& g : geometry) {
-    out.push_back(build_sub_scene_accel(g.mesh, g.spheres));
-    stats->push_back(out.back().tree.stats);
-  }
+  std::vector<SubSceneAccel> out(geometry.size());
+  run_in_parallel(geometry.size(),
+                  [&](size_t i) { out[i] = build_sub_scene_accel(geometry[i].mesh, geometry[i].spheres); });
+  for (const SubSceneAccel& a : out) stats->push_back(a.tree.stats);
   return out;
 }
 

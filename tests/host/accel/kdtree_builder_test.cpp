@@ -2,9 +2,11 @@
 // leaf that its clipped part reaches into (so no ray can miss it).
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <functional>
 
 #include "host/accel/kdtree.h"
+#include "host/core/check.h"
 #include "tests/support/test_meshes.h"
 
 using namespace zrak;
@@ -90,17 +92,55 @@ TEST_CASE("kd-tree invariants on a random soup, the axis planes and the teapot",
   }
 }
 
+namespace {
+
+void require_same_tree(const KdTree& a, const KdTree& b) {
+  REQUIRE(a.nodes.size() == b.nodes.size());
+  size_t differ = 0;  // the first node that differs (one check: the trees are big)
+  while (differ < a.nodes.size() && a.nodes[differ].word0 == b.nodes[differ].word0 &&
+         a.nodes[differ].word1 == b.nodes[differ].word1)
+    ++differ;
+  CAPTURE(differ);
+  REQUIRE(differ == a.nodes.size());
+  CHECK(a.leaf_primitives == b.leaf_primitives);
+  CHECK(a.stats.leaves == b.stats.leaves);
+  CHECK(a.stats.references == b.stats.references);
+  CHECK(a.stats.depth == b.stats.depth);
+}
+
+}  // namespace
+
 TEST_CASE("kd-tree: the parallel build makes the same tree as the serial one", "[accel]") {
-  const Mesh mesh = test::random_soup(20000, 5);
   KdBuildOptions serial;
   serial.parallel = false;
-  const KdTree a = build_kdtree(mesh, serial), b = build_kdtree(mesh);
-  REQUIRE(a.nodes.size() == b.nodes.size());
-  for (size_t i = 0; i < a.nodes.size(); ++i) {
-    REQUIRE(a.nodes[i].word0 == b.nodes[i].word0);
-    REQUIRE(a.nodes[i].word1 == b.nodes[i].word1);
-  }
-  CHECK(a.leaf_primitives == b.leaf_primitives);
+  // 20000 triangles: subtrees as tasks. 40000 (with spheres): the nodes near the root bin
+  // and partition in slices on all threads too (from 2^15 references).
+  const Mesh small = test::random_soup(20000, 5), big = test::random_soup(40000, 6);
+  const std::vector<Sphere3> spheres = test::random_spheres(3000, 7);
+  require_same_tree(build_kdtree(small, serial), build_kdtree(small));
+  const KdTree a = build_kdtree(big, spheres, serial);
+  for (int run = 0; run < 2; ++run) require_same_tree(a, build_kdtree(big, spheres));
+}
+
+TEST_CASE("kd-tree: trees built side by side by run_in_parallel are the serial trees", "[accel]") {
+  std::vector<Mesh> meshes;
+  for (uint32_t i = 0; i < 12; ++i) meshes.push_back(test::random_soup(500 + 4000 * (i % 4), 40 + i));
+  KdBuildOptions serial;
+  serial.parallel = false;
+  std::vector<KdTree> trees(meshes.size());
+  run_in_parallel(meshes.size(), [&](size_t i) { trees[i] = build_kdtree(meshes[i]); });
+  for (size_t i = 0; i < meshes.size(); ++i) require_same_tree(build_kdtree(meshes[i], serial), trees[i]);
+
+  // A job's exception reaches the caller once every job has finished.
+  std::vector<int> done(8, 0);
+  CHECK_THROWS_WITH(run_in_parallel(done.size(),
+                                    [&](size_t i) {
+                                      done[i] = 1;
+                                      if (i == 5) throw Error("job 5 failed");
+                                    }),
+                    "job 5 failed");
+  CHECK(std::count(done.begin(), done.end(), 1) == 8);
+  run_in_parallel(0, [](size_t) { FAIL("no jobs to run"); });
 }
 
 TEST_CASE("kd-tree: depth limit, empty and degenerate input", "[accel]") {
