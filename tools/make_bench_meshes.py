@@ -20,23 +20,10 @@ Both binary little-endian PLY. Pure Python, no packages; the same arguments writ
 import argparse
 import math
 import os
-import struct
 import sys
 
-
-def write_ply(path, vertices, faces):
-    """Binary little-endian PLY: float x y z, faces as uchar count + int indices."""
-    header = (
-        "ply\nformat binary_little_endian 1.0\n"
-        f"element vertex {len(vertices)}\n"
-        "property float x\nproperty float y\nproperty float z\n"
-        f"element face {len(faces)}\n"
-        "property list uchar int vertex_indices\nend_header\n"
-    )
-    with open(path, "wb") as out:
-        out.write(header.encode("ascii"))
-        out.write(b"".join(struct.pack("<3f", *v) for v in vertices))
-        out.write(b"".join(struct.pack("<B3i", 3, *f) for f in faces))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from make_many_meshes import write_ply  # noqa: E402  (binary little-endian PLY, the same writer)
 
 
 def terrain(side):
