@@ -78,17 +78,18 @@ void RayTracer::upload_rays(const std::vector<DevRay>& rays) {
 }
 
 double RayTracer::run_closest(Order order) {
-  const auto t0 = std::chrono::steady_clock::now();
   hits_.reserve(cl_, ray_count_);
-  enqueue_closest(rays_, ray_count_, hits_, nullptr, order);
-  cl_.finish();
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return finished_seconds([&] { enqueue_closest(rays_, ray_count_, hits_, nullptr, order); });
 }
 
 double RayTracer::run_occluded(Order order) {
-  const auto t0 = std::chrono::steady_clock::now();
   occluded_.reserve(cl_, ray_count_);
-  enqueue_occluded(rays_, ray_count_, occluded_, nullptr, order);
+  return finished_seconds([&] { enqueue_occluded(rays_, ray_count_, occluded_, nullptr, order); });
+}
+
+double RayTracer::finished_seconds(const std::function<void()>& enqueue) const {
+  const auto t0 = std::chrono::steady_clock::now();
+  enqueue();
   cl_.finish();
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }

@@ -118,6 +118,8 @@ class RayTracer {
 
   // Sorts rays[0 … count) into order_ (Order::kSorted) and returns 1, or returns 0.
   zk_u32 enqueue_sort(const ClBuffer<DevRay>& rays, zk_u32 count, Order order, const EventSink& event);
+  // Seconds from enqueueing (what `enqueue` does) to the queue's finish.
+  double finished_seconds(const std::function<void()>& enqueue) const;
   void launch(const Kernel& kernel, zk_u32 count, cl_event* done) const;
 };
 
