@@ -36,6 +36,30 @@ class ClBuffer {
                                        0, nullptr, nullptr));
   }
   void upload(const ClContext& cl, const std::vector<T>& data) { upload(cl, data.data(), data.size()); }
+  // Reserves `count` elements and lets write(T*) fill all of them in place, through a map
+  // (CL_MAP_WRITE_INVALIDATE_REGION): on a CPU device that is the buffer's own memory, so a
+  // big array is made once, where it lives, instead of being built on the host and copied.
+  template <typename Write>
+  void write_mapped(const ClContext& cl, size_t count, Write&& write) {
+    reserve(cl, count);
+    if (count == 0) return;
+    cl_int err = CL_SUCCESS;
+    void* p = clEnqueueMapBuffer(cl.queue(), mem_.get(), CL_TRUE, CL_MAP_WRITE_INVALIDATE_REGION, 0,
+                                 count * sizeof(T), 0, nullptr, nullptr, &err);
+    if (err != CL_SUCCESS) throw ClError(err, "clEnqueueMapBuffer of " + std::to_string(count * sizeof(T)) + " bytes");
+    auto unmap = [&] {
+      ZK_CL_CHECK(clEnqueueUnmapMemObject(cl.queue(), mem_.get(), p, 0, nullptr, nullptr));
+      ZK_CL_CHECK(clFinish(cl.queue()));
+    };
+    try {
+      write(static_cast<T*>(p));
+    } catch (...) {
+      clEnqueueUnmapMemObject(cl.queue(), mem_.get(), p, 0, nullptr, nullptr);
+      clFinish(cl.queue());
+      throw;
+    }
+    unmap();
+  }
 
   void download(const ClContext& cl, T* out, size_t count) const {
     ZK_ASSERT(count <= size_, "download past the end of a buffer");

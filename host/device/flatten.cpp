@@ -56,13 +56,13 @@ std::vector<DevMaterial> flatten_materials(const std::vector<Material>& material
   return out;
 }
 
-DevSubScenes flatten_sub_scenes(const std::vector<SubSceneAccel>& subs) {
+DevSubScenes layout_sub_scenes(const std::vector<SubSceneAccel>& subs) {
   DevSubScenes out;
-  uint64_t prims = 0, tris = 0, spheres = 0;
+  uint64_t prims = 0, tris = 0, spheres = 0, nodes = 0, leaves = 0;
   for (const SubSceneAccel& a : subs) {
     DevSubScenes::Span span;
-    span.node_base = static_cast<uint32_t>(out.nodes.size());
-    span.leaf_base = static_cast<uint32_t>(out.leaves.size());
+    span.node_base = static_cast<uint32_t>(nodes);
+    span.leaf_base = static_cast<uint32_t>(leaves);
     span.prim_base = static_cast<uint32_t>(prims);
     span.tri_base = static_cast<uint32_t>(tris);
     span.sphere_base = static_cast<uint32_t>(spheres);
@@ -70,15 +70,58 @@ DevSubScenes flatten_sub_scenes(const std::vector<SubSceneAccel>& subs) {
     span.primitive_count = a.primitive_count();
     span.bounds = a.tree.bounds;
     out.spans.push_back(span);
-    out.nodes.insert(out.nodes.end(), a.tree.nodes.begin(), a.tree.nodes.end());
-    const std::vector<DevPrimitive> leaves = flatten_leaf_primitives(a.primitives, a.tree);
-    out.leaves.insert(out.leaves.end(), leaves.begin(), leaves.end());
+    nodes += a.tree.nodes.size();
+    leaves += a.tree.leaf_primitives.size();
     prims += a.primitive_count();
     tris += a.triangle_count;
     spheres += a.primitive_count() - a.triangle_count;
-    if (prims >= ZK_MISS || out.nodes.size() >= ZK_MISS || out.leaves.size() >= ZK_MISS)
+    if (prims >= ZK_MISS || nodes >= ZK_MISS || leaves >= ZK_MISS)
       throw Error("the sub-scenes hold more primitives, nodes or leaf entries than 32-bit indices number");
   }
+  out.node_count = nodes;
+  out.leaf_count = leaves;
+  return out;
+}
+
+void write_sub_scene_records(const std::vector<SubSceneAccel>& subs, const DevSubScenes& layout, DevKdNode* nodes,
+                             DevPrimitive* leaves) {
+  ZK_ASSERT(layout.spans.size() == subs.size(), "a layout of other sub-scenes");
+  // Slices of at most 64K records, so that one big tree keeps every core busy too.
+  constexpr size_t kSlice = size_t(1) << 16;
+  struct Job {
+    size_t sub, begin, end;
+    bool leaves;
+  };
+  std::vector<Job> jobs;
+  for (size_t s = 0; s < subs.size(); ++s) {
+    const KdTree& tree = subs[s].tree;
+    for (size_t i = 0; i < tree.nodes.size(); i += kSlice) jobs.push_back({s, i, std::min(i + kSlice, tree.nodes.size()), false});
+    for (size_t i = 0; i < tree.leaf_primitives.size(); i += kSlice)
+      jobs.push_back({s, i, std::min(i + kSlice, tree.leaf_primitives.size()), true});
+  }
+  run_in_parallel(jobs.size(), [&](size_t j) {
+    const Job& job = jobs[j];
+    const SubSceneAccel& a = subs[job.sub];
+    const DevSubScenes::Span& span = layout.spans[job.sub];
+    if (!job.leaves) {
+      std::copy(a.tree.nodes.begin() + job.begin, a.tree.nodes.begin() + job.end, nodes + span.node_base + job.begin);
+      return;
+    }
+    DevPrimitive* out = leaves + span.leaf_base;
+    for (size_t i = job.begin; i < job.end; ++i) {
+      const zk_u32 id = a.tree.leaf_primitives[i];
+      ZK_ASSERT(id < a.primitives.size(), "a leaf entry past the sub-scene's primitives");
+      out[i] = a.primitives[id];
+      out[i].b.w = ZK_AS_FLOAT(id);
+    }
+  });
+}
+
+DevSubScenes flatten_sub_scenes(const std::vector<SubSceneAccel>& subs) {
+  DevSubScenes out = layout_sub_scenes(subs);
+  out.nodes.resize(out.node_count);
+  out.leaves.resize(out.leaf_count);
+  write_sub_scene_records(subs, out, out.nodes.data(), out.leaves.data());
   return out;
 }
 

@@ -35,8 +35,16 @@ struct DevSubScenes {
   std::vector<DevKdNode> nodes;
   std::vector<DevPrimitive> leaves;
   std::vector<Span> spans;
+  size_t node_count = 0, leaf_count = 0;  // of all sub-scenes together
 };
 DevSubScenes flatten_sub_scenes(const std::vector<SubSceneAccel>& subs);
+
+// The same in two steps, for writing straight into mapped device memory: the spans and
+// counts alone (nodes and leaves left empty), then every record where they say, on all of
+// the kd-tree builder's threads. nodes: layout.node_count records, leaves: layout.leaf_count.
+DevSubScenes layout_sub_scenes(const std::vector<SubSceneAccel>& subs);
+void write_sub_scene_records(const std::vector<SubSceneAccel>& subs, const DevSubScenes& layout, DevKdNode* nodes,
+                             DevPrimitive* leaves);
 
 // The instance records, in the given order; id_base numbers every instanced primitive.
 // Throws Error for a transform check_instance_transform() refuses or more than 2^32 - 1 ids.

@@ -39,13 +39,15 @@ RayTracer::RayTracer(ClContext& cl, const std::vector<SubSceneAccel>& sub_scenes
       keys_kernel_(cl.program(packet_width_), "ray_keys"),
       offsets_kernel_(cl.program(packet_width_), "key_offsets"),
       scatter_kernel_(cl.program(packet_width_), "scatter_order"),
-      sub_scenes_(flatten_sub_scenes(sub_scenes)) {
+      sub_scenes_(layout_sub_scenes(sub_scenes)) {
   lane_stats_.upload(cl_, std::vector<cl_ulong>(4, 0));
   order_.reserve(cl_, 1);  // bound even when a batch is traced as given
-  nodes_.upload(cl_, sub_scenes_.nodes);
-  leaf_primitives_.upload(cl_, sub_scenes_.leaves);
-  sub_scenes_.nodes = {};  // on the device now; the spans are what the host still needs
-  sub_scenes_.leaves = {};
+  // Nodes and leaf records are written where they live: the host keeps only the spans.
+  nodes_.write_mapped(cl_, sub_scenes_.node_count, [&](DevKdNode* nodes) {
+    leaf_primitives_.write_mapped(cl_, sub_scenes_.leaf_count, [&](DevPrimitive* leaves) {
+      write_sub_scene_records(sub_scenes, sub_scenes_, nodes, leaves);
+    });
+  });
   set_instances({});
 }
 

@@ -54,6 +54,15 @@ std::vector<SubSceneAccel> build_accels(const std::vector<SceneGeometry>& geomet
   return out;
 }
 
+// f(), adding its wall time to *ms.
+template <typename F>
+auto timed(double* ms, F&& f) {
+  const auto t0 = std::chrono::steady_clock::now();
+  auto result = f();
+  *ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return result;
+}
+
 }  // namespace
 
 const char* stage_name(Stage s) {
@@ -69,8 +78,15 @@ Renderer::Renderer(ClContext& cl, const Scene& scene, int packet_width) try
       camera_(scene.camera),
       light_records_(flatten_lights(scene.lights, scene.source)),
       material_count_(scene.materials.size()),
-      geometry_(bake_all(scene)),
-      tracer_(cl, build_accels(geometry_, &tree_stats_), packet_width),
+      geometry_(timed(&setup_times_.bake_ms, [&] { return bake_all(scene); })),
+      tracer_(cl,
+              timed(&setup_times_.trees_ms,
+                    [&] {
+                      auto accels = build_accels(geometry_, &tree_stats_);
+                      trees_built_ = std::chrono::steady_clock::now();  // the upload starts here
+                      return accels;
+                    }),
+              packet_width),
       generate_(cl.program(), "generate_camera_rays"),
       shade_(cl.program(), "shade_surface"),
       accumulate_(cl.program(), "accumulate"),
@@ -89,6 +105,8 @@ Renderer::Renderer(ClContext& cl, const Scene& scene, int packet_width) try
   texels_.upload(cl_, textures.texels);
   lights_.upload(cl_, light_records_);
   set_instances(scene.instances);
+  setup_times_.upload_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - trees_built_).count();
   if (tracer_.tlas().bounds.empty()) throw InputError(scene.source, "the scene has nothing to draw");
 } catch (const DeviceMemoryError& e) {
   throw InputError(scene.source, std::string("the scene does not fit the device: ") + e.what());

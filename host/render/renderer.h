@@ -18,6 +18,7 @@
 #pragma once
 
 #include <array>
+#include <chrono>
 #include <functional>
 #include <string>
 #include <vector>
@@ -93,6 +94,14 @@ class Renderer {
   // The kd-tree of the static geometry (sub-scene 0) and of each sub-scene after it.
   const std::vector<KdBuildStats>& tree_stats() const { return tree_stats_; }
 
+  // Where the constructor's time went, in milliseconds of wall time.
+  struct SetupTimes {
+    double bake_ms = 0;    // meshes and spheres into world (or sub-scene) space
+    double trees_ms = 0;   // every kd-tree, side by side
+    double upload_ms = 0;  // trees, primitives, shading data, materials and textures to the device
+  };
+  const SetupTimes& setup_times() const { return setup_times_; }
+
   // Device memory a frame's queues may take (0: the default, a quarter of the device's
   // memory and at most its largest allocation). A frame never needs more: camera rays come
   // in batches, and each depth's queue is shaded in chunks whose children fit the next one.
@@ -109,6 +118,8 @@ class Renderer {
   std::vector<DevLight> light_records_;
   std::vector<InstancePlacement> placements_;  // as last given to set_instances
   size_t material_count_ = 0;
+  SetupTimes setup_times_;  // before geometry_ and tracer_: their initializers fill it
+  std::chrono::steady_clock::time_point trees_built_;
   std::vector<SceneGeometry> geometry_;  // static, then each sub-scene (released once uploaded)
   std::vector<KdBuildStats> tree_stats_;
   RayTracer tracer_;

@@ -70,11 +70,25 @@ int run_render(const RenderOptions& o) {
   const size_t rays = stats.camera_rays + stats.secondary_rays + stats.shadow_rays;
   std::printf("zrak render: %s → %s, %dx%d, %d spp, on %s\n", o.input.c_str(), o.out.c_str(), settings.width,
               settings.height, settings.samples_per_pixel, cl.device().name.c_str());
-  std::printf("  load %.1f ms, device %.1f ms, kernels %.1f ms, setup (kd-trees, upload) %.1f ms, frame %.1f ms in "
-              "%d batch%s, %d shading chunk%s\n",
+  const Renderer::SetupTimes& setup = renderer.setup_times();
+  std::printf("  load %.1f ms, device %.1f ms, kernels %.1f ms, setup %.1f ms (bake %.1f, kd-trees %.1f, upload %.1f), "
+              "frame %.1f ms in %d batch%s, %d shading chunk%s\n",
               ms_between(t0, t1), ms_between(t1, t_device), ms_between(t_device, t_kernels), ms_between(t_kernels, t2),
+              setup.bake_ms, setup.trees_ms, setup.upload_ms,
               stats.total_ms, stats.batches, stats.batches == 1 ? "" : "es",
               stats.shade_chunks, stats.shade_chunks == 1 ? "" : "s");
+  {
+    size_t prims = 0, refs = 0, nodes = 0;
+    double build_ms = 0;
+    for (const KdBuildStats& t : renderer.tree_stats()) {
+      prims += t.primitives;
+      refs += t.references;
+      nodes += t.nodes;
+      build_ms += t.build_ms;
+    }
+    std::printf("  kd-trees: %zu (%zu primitives, %zu nodes, %.2f references per primitive, %.1f ms of builds)\n",
+                renderer.tree_stats().size(), prims, nodes, prims > 0 ? double(refs) / double(prims) : 0.0, build_ms);
+  }
   std::printf("  rays: %zu camera, %zu reflected/refracted (to depth %d), %zu shadow; %.2f Mrays/s over the frame's "
               "device time (%.1f ms)\n",
               stats.camera_rays, stats.secondary_rays, stats.max_depth_reached, stats.shadow_rays,
