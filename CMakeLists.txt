@@ -44,6 +44,13 @@ endif()
 
 enable_testing()
 
+# libFuzzer targets (tests/fuzz/README.md; `make fuzz`): clang only, and every library built
+# with coverage, ASan and UBSan. Off by default: the normal build is untouched.
+option(ZRAK_FUZZ "Build the libFuzzer targets in tests/fuzz (clang; instruments everything)" OFF)
+if(ZRAK_FUZZ)
+  include(tests/fuzz/instrument.cmake)
+endif()
+
 add_subdirectory(kernels)  # before host/: defines ZRAK_EMBEDDED_KERNELS_CPP
 add_subdirectory(host)
 # The demos: their scenes (no window; the CLI's bench and the tests use them), then the app.
@@ -51,3 +58,6 @@ add_subdirectory(demos/scenes)
 add_subdirectory(demos)
 add_subdirectory(tools)
 add_subdirectory(tests)
+if(ZRAK_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()

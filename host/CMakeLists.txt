@@ -30,7 +30,8 @@ target_compile_definitions(zrak_core PRIVATE ZRAK_OIIO_MODULE_PATH="$<TARGET_FIL
 
 add_library(zrak_scene STATIC
   scene/mesh.cpp
-  scene/ply_check.cpp
+  scene/import_process.cpp
+  scene/ply_reader.cpp
   scene/model.cpp
   scene/texture.cpp
   scene/obj_convention.cpp
@@ -38,10 +39,17 @@ add_library(zrak_scene STATIC
   scene/scene_json.cpp
   scene/scene.cpp
   scene/scene_file.cpp
+  scene/gltf_check.cpp
   scene/scene_geometry.cpp
   scene/material.cpp
 )
 target_link_libraries(zrak_scene PUBLIC zrak_core assimp::assimp nlohmann_json::nlohmann_json)
+# Assimp reads models in a process of its own, tools/zrak-import (scene/import_process.h): built
+# with the library, so that whatever reads models has it; the build tree's path is the last place
+# import_process.cpp looks.
+add_dependencies(zrak_scene zrak-import)
+set_source_files_properties(scene/import_process.cpp PROPERTIES
+  COMPILE_DEFINITIONS "ZRAK_IMPORTER_PATH=\"$<TARGET_FILE:zrak-import>\"")
 
 add_library(zrak_anim STATIC
   anim/animation.cpp

@@ -13,6 +13,10 @@ packages=(
   libglfw3-dev libimgui-dev
   xvfb xauth libgl1-mesa-dri libglx-mesa0 openimageio-tools fonts-dejavu-core
 )
+# `install-deps.sh fuzz` (make fuzz): also clang-15, whose libclang-common-15-dev has libFuzzer.
+if [ "${1:-}" = "fuzz" ]; then
+  packages+=(clang-15)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 
 #include "demos/common/input.h"
@@ -35,7 +36,15 @@ std::optional<int> parse_options(int argc, char** argv, const std::string& demo_
   app.add_option("--model", o.model, "robot: an MS3D or glTF character instead of RobotExpressive");
   app.add_flag("--fps-log", o.fps_log, "Print the frame rate per frame (headless) or second (window; also OUT/frames.csv)");
   app.add_option("--dt", o.dt, "Seconds between frames (headless default 1/30; window default: real time)")
-      ->check(CLI::Range(1e-6, 10.0));
+      ->check(CLI::Validator(
+                  [](std::string& v) -> std::string {
+                    char* end = nullptr;
+                    const double dt = std::strtod(v.c_str(), &end);  // NaN passes CLI::Range
+                    return end != v.c_str() && *end == '\0' && dt >= 1e-6 && dt <= 10.0
+                               ? std::string()
+                               : "must be a number of seconds in [1e-6, 10], not '" + v + "'";
+                  },
+                  "SECONDS"));
   app.add_option("--gl", o.gl, "Window OpenGL: auto (3.3 core, else 2.1), 3.3 or 2.1")
       ->check(CLI::IsMember({"auto", "3.3", "2.1"}));
   try {

@@ -1185,6 +1185,10 @@ size_t make_references(const Mesh& mesh, const std::vector<Sphere3>& spheres, si
   for (size_t i = begin; i < std::min(end, t); ++i) {
     const Vec3 a = mesh.vertex(i, 0), b = mesh.vertex(i, 1), c = mesh.vertex(i, 2);
     tris[i] = {{a, b, c}};
+    if (!within_coordinate_limit(a) || !within_coordinate_limit(b) || !within_coordinate_limit(c))
+      throw Error("kd-tree: triangle " + std::to_string(i) + " has a vertex beyond ±1e18 or not a number (" +
+                  (mesh.source.empty() ? std::string("a mesh") : mesh.source) +
+                  "); zrak accepts coordinates with |x| <= 1e18, where the build's extents stay finite");
     if (is_degenerate(a, b, c)) continue;
     Bounds3 box;
     box.extend(a);
@@ -1199,6 +1203,9 @@ size_t make_references(const Mesh& mesh, const std::vector<Sphere3>& spheres, si
     Bounds3 box;
     box.min = s.center - Vec3(s.radius);
     box.max = s.center + Vec3(s.radius);
+    if (!within_coordinate_limit(box.min) || !within_coordinate_limit(box.max))
+      throw Error("kd-tree: sphere " + std::to_string(i - t) + " reaches beyond ±1e18; zrak accepts coordinates " +
+                  "with |x| <= 1e18, where the build's extents stay finite");
     out[m++] = {box, static_cast<uint32_t>(i), 0};
     bounds.extend(box);
   }

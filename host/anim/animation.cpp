@@ -26,10 +26,13 @@ struct Segment {
 };
 
 Segment find_segment(const std::vector<double>& times, double t) {
-  if (times.size() == 1 || t <= times.front()) return {};
+  // !(t > front) rather than t <= front: NaN (refused by the callers) stays at the first key.
+  if (times.size() == 1 || !(t > times.front())) return {};
   if (t >= times.back()) return {times.size() - 1, 0.0, 0.0, true};
-  const size_t k = static_cast<size_t>(std::upper_bound(times.begin(), times.end(), t) -
-                                       times.begin()) - 1;
+  // upper_bound is end() only when the keys are out of order or the last is NaN (Assimp's
+  // tracks are not checked; fuzz_ms3d): k stays on the last segment instead of reading past it.
+  const size_t k = std::min(static_cast<size_t>(std::upper_bound(times.begin(), times.end(), t) - times.begin()),
+                            times.size() - 1) - 1;
   const double td = times[k + 1] - times[k];
   return {k, (t - times[k]) / td, td, false};
 }
@@ -54,6 +57,7 @@ glm::vec4 as_vec4(const glm::quat& q) { return {q.x, q.y, q.z, q.w}; }
 }  // namespace
 
 Vec3 sample(const Track<Vec3>& track, double t) {
+  require_finite_time(t, "animation track");
   const Segment g = find_segment(track.times, t);
   if (g.held || track.mode == Interpolation::kStep) return key_value(track, g.k);
   if (track.mode == Interpolation::kLinear)
@@ -63,6 +67,7 @@ Vec3 sample(const Track<Vec3>& track, double t) {
 }
 
 glm::quat sample(const Track<glm::quat>& track, double t) {
+  require_finite_time(t, "animation track");
   const Segment g = find_segment(track.times, t);
   if (g.held || track.mode == Interpolation::kStep) return glm::normalize(key_value(track, g.k));
   if (track.mode == Interpolation::kLinear)
@@ -141,6 +146,7 @@ double wrap(double x, double period) {
 }  // namespace
 
 Character::ClipTime Character::clip_at(double seconds) const {
+  require_finite_time(seconds, "character animation");
   if (clips.empty()) return {};
   if (!cycle_) {
     const Clip& c = clips[playing_];

@@ -3,6 +3,7 @@
 #include "host/anim/character_import.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <map>
@@ -25,12 +26,6 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr double kAssimpDefaultTicksPerSecond = 25.0;  // Assimp: mTicksPerSecond 0 means 25
-
-std::string lower_extension(const std::string& path) {
-  std::string ext = fs::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-  return ext;
-}
 
 bool is_gltf(const std::string& path) {
   const std::string ext = lower_extension(path);
@@ -69,8 +64,22 @@ void add_nodes(const aiNode& n, int parent, Skeleton& skeleton, NodeIndex& index
   for (unsigned c = 0; c < n.mNumChildren; ++c) add_nodes(*n.mChildren[c], self, skeleton, index);
 }
 
+// Keys from a file Assimp read (MS3D, 3DS) are what the file said: their times must be
+// finite and in order (a NaN or a step back once sent the key search past the last key) and
+// their values finite, or the poses are NaN. `what` names the channel.
+template <typename T>
+void check_keys(const std::string& path, const std::string& what, const Track<T>& track) {
+  for (size_t i = 0; i < track.times.size(); ++i)
+    if (!std::isfinite(track.times[i]) || (i > 0 && track.times[i] < track.times[i - 1]))
+      throw InputError(path, what + ": key " + std::to_string(i) + "'s time " + std::to_string(track.times[i]) +
+                                 " is not finite or comes before the key ahead of it");
+  for (const T& v : track.values)
+    for (int c = 0; c < T::length(); ++c)
+      if (!std::isfinite(v[c])) throw InputError(path, what + ": a key's value is not finite");
+}
+
 // An Assimp animation as a clip: ticks to seconds, every track linear.
-Clip clip_from_assimp(const aiAnimation& a, const Skeleton& skeleton, size_t number) {
+Clip clip_from_assimp(const std::string& path, const aiAnimation& a, const Skeleton& skeleton, size_t number) {
   const double tps = a.mTicksPerSecond > 0.0 ? a.mTicksPerSecond : kAssimpDefaultTicksPerSecond;
   Clip clip;
   clip.name = a.mName.length ? a.mName.C_Str() : "animation " + std::to_string(number);
@@ -95,6 +104,10 @@ Clip clip_from_assimp(const aiAnimation& a, const Skeleton& skeleton, size_t num
       c.scale.times.push_back(key.mTime / tps);
       c.scale.values.emplace_back(key.mValue.x, key.mValue.y, key.mValue.z);
     }
+    const std::string what = "animation '" + clip.name + "', node '" + ch.mNodeName.C_Str() + "'";
+    check_keys(path, what + " translation", c.translation);
+    check_keys(path, what + " rotation", c.rotation);
+    check_keys(path, what + " scale", c.scale);
     clip.channels.push_back(std::move(c));
   }
   return clip;
@@ -167,7 +180,7 @@ std::vector<Clip> load_clips(const std::string& path, const gltf::File* gltf_fil
     clips = gltf_clips(*gltf_file, ai, index);
   } else {
     for (unsigned a = 0; a < ai.mNumAnimations; ++a)
-      clips.push_back(clip_from_assimp(*ai.mAnimations[a], skeleton, a));
+      clips.push_back(clip_from_assimp(path, *ai.mAnimations[a], skeleton, a));
   }
   read_sidecar_clips(path, clips);
   return clips;

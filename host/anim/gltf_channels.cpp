@@ -10,6 +10,7 @@
 
 #include "host/core/check.h"
 #include "host/core/file_io.h"
+#include "host/scene/gltf_check.h"
 
 namespace zrak::gltf {
 namespace {
@@ -97,6 +98,7 @@ std::vector<uint8_t> read_buffer(const File& file, const json& buffer, size_t in
     if (comma == std::string::npos) throw InputError(file.path, "buffer " + std::to_string(index) + ": data URI is not base64");
     return decode_base64(file.path, uri.substr(comma + 8));
   }
+  check_gltf_uri(file.path, "buffer", index, uri);  // no URL, no absolute path, a file that is there
   const std::string p = (std::filesystem::path(file.path).parent_path() / uri).string();
   const std::vector<char> bytes = zrak::read_file(p);
   return std::vector<uint8_t>(bytes.begin(), bytes.end());
@@ -146,19 +148,29 @@ std::vector<float> read_accessor(const File& file, size_t index, int components)
                                     " float or normalised components per element");
   if (acc.contains("sparse")) throw InputError(file.path, what + ": sparse animation data is not supported");
   const size_t count = acc.at("count").get<size_t>();
-  std::vector<float> out(count * static_cast<size_t>(components), 0.0f);
-  if (!acc.contains("bufferView") || count == 0) return out;  // glTF: all zeros
+  // Checked before anything is allocated: a declared count is only as good as the bytes behind
+  // it (fuzz_gltf: a 300-byte file asking for 10^11 floats).
+  if (!acc.contains("bufferView") || count == 0) {  // glTF: all zeros
+    constexpr size_t kMaxZeroFloats = size_t(1) << 24;
+    if (count > kMaxZeroFloats / static_cast<size_t>(components))
+      throw InputError(file.path, what + ": " + std::to_string(count) + " elements without a bufferView");
+    return std::vector<float>(count * static_cast<size_t>(components), 0.0f);
+  }
 
   const json& view = file.doc.at("bufferViews").at(acc.at("bufferView").get<size_t>());
   const size_t buffer = view.at("buffer").get<size_t>();
   const size_t elem = static_cast<size_t>(component_size(type) * components);
   const size_t stride = view.value("byteStride", size_t{0}) ? view.value("byteStride", size_t{0}) : elem;
-  const size_t begin = view.value("byteOffset", size_t{0}) + acc.value("byteOffset", size_t{0});
-  const size_t view_end = view.value("byteOffset", size_t{0}) + view.at("byteLength").get<size_t>();
-  if (buffer >= file.buffers.size() || begin + stride * (count - 1) + elem > view_end ||
-      view_end > file.buffers[buffer].size())
-    throw InputError(file.path, what + " reaches past the end of its buffer view or buffer");
-  const uint8_t* base = file.buffers[buffer].data() + begin;
+  const size_t view_offset = view.value("byteOffset", size_t{0}), view_length = view.at("byteLength").get<size_t>();
+  const size_t acc_offset = acc.value("byteOffset", size_t{0});
+  // The view inside its buffer, the accessor's count × stride inside the view; no sum or
+  // product that could wrap around.
+  const bool fits = buffer < file.buffers.size() && view_offset <= file.buffers[buffer].size() &&
+                    view_length <= file.buffers[buffer].size() - view_offset && acc_offset <= view_length &&
+                    elem <= view_length - acc_offset && count - 1 <= (view_length - acc_offset - elem) / stride;
+  if (!fits) throw InputError(file.path, what + " reaches past the end of its buffer view or buffer");
+  std::vector<float> out(count * static_cast<size_t>(components), 0.0f);
+  const uint8_t* base = file.buffers[buffer].data() + view_offset + acc_offset;
   for (size_t i = 0; i < count; ++i)
     for (int c = 0; c < components; ++c)
       out[i * components + c] = component(base + i * stride + c * component_size(type), type);

@@ -59,15 +59,15 @@ class Reader {
 
   void expect(const std::string& word) {
     const std::string t = token("'" + word + "'");
-    if (t != word) fail("expected '" + word + "', got '" + t + "'");
+    if (t != word) fail("expected '" + word + "', got " + quote_excerpt(t));
   }
 
   double number(const std::string& what) {
     const std::string t = token(what);
     char* end = nullptr;
     const double v = std::strtod(t.c_str(), &end);
-    if (end == t.c_str() || *end != '\0') fail("expected " + what + " (a number), got '" + t + "'");
-    if (!std::isfinite(v)) fail(what + " is not a finite number: '" + t + "'");
+    if (end == t.c_str() || *end != '\0') fail("expected " + what + " (a number), got " + quote_excerpt(t));
+    if (!std::isfinite(v)) fail(what + " is not a finite number: " + quote_excerpt(t));
     return v;
   }
 
@@ -77,7 +77,7 @@ class Reader {
     const long v = std::strtol(t.c_str(), &end, 10);
     if (end == t.c_str() || *end != '\0' || v < min || v > max)
       fail("expected " + what + " (a whole number " + std::to_string(min) + " … " +
-           std::to_string(max) + "), got '" + t + "'");
+           std::to_string(max) + "), got " + quote_excerpt(t));
     return v;
   }
 
@@ -292,7 +292,7 @@ void Parser::command(Reader& r, const std::string& cmd, int depth) {
   if (cmd == "s") return sphere(r);
   if (cmd == "tpa") r.fail("animated triangles ('tpa') are not supported");
   if (cmd == "{") r.fail("'{' without an 'x' or 'xs' before it");
-  r.fail("unknown command '" + cmd + "'");
+  r.fail("unknown command " + quote_excerpt(cmd));
 }
 
 // `v` from at up angle hither resolution, in this order.
@@ -454,7 +454,7 @@ void Parser::keyframes(Reader& r) {
     else if (section == "scale") a.scale.emplace_back(vector_keys(r, "scale"));
     else if (section == "rot") a.rotation.emplace_back(rotation_keys(r));
     else if (section == "visibility") r.fail("visibility keys are not supported");
-    else r.fail("unknown section '" + section + "' in 'k " + a.name + "' (transl, rot, scale)");
+    else r.fail("unknown section " + quote_excerpt(section) + " in 'k " + a.name + "' (transl, rot, scale)");
   }
   const auto [it, added] = animation_by_name_.emplace(a.name, int(out_.animations.size()));
   if (added) {
@@ -570,7 +570,7 @@ void Parser::mesh(Reader& r) {
     }
     section = r.token("'triangles'");
   }
-  if (section != "triangles") r.fail("expected 'triangles' in a mesh, got '" + section + "'");
+  if (section != "triangles") r.fail("expected 'triangles' in a mesh, got " + quote_excerpt(section));
 
   const size_t tris = size_t(r.count("triangle count", 1));
   const size_t lists = 1 + (normals.empty() ? 0 : 1) + (uvs.empty() ? 0 : 1);
@@ -744,6 +744,7 @@ glm::dmat4 AffScene::world_from_transform(size_t index, double seconds) const {
 }
 
 void AffScene::apply(double seconds, Scene& target) const {
+  require_finite_time(seconds, "AFF animation");
   // Parents come before children, so one pass evaluates every chain once.
   std::vector<glm::dmat4> world(transforms.size());
   for (size_t i = 0; i < transforms.size(); ++i) {

@@ -7,6 +7,7 @@
 
 #include "host/anim/character_import.h"
 #include "host/core/check.h"
+#include "host/core/file_io.h"
 #include "host/animated/aff.h"
 #include "host/scene/assimp_import.h"
 #include "host/scene/scene_file.h"
@@ -16,12 +17,6 @@ namespace zrak {
 namespace {
 
 constexpr double kCharacterFps = 30.0;  // frames a character's animation is cut into
-
-std::string lower_extension(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-  return ext;
-}
 
 // How long a character's animation runs before it repeats: its clip, or all of them.
 double cycle_seconds(const Character& c) {
@@ -49,6 +44,7 @@ double AnimatedScene::frame_time(int frame) const {
 }
 
 void AnimatedScene::apply(double seconds) {
+  require_finite_time(seconds, scene.source.empty() ? std::string("animated scene") : scene.source);
   if (aff) aff->apply(seconds, scene);
   for (const PlacedCharacter& pc : characters) {
     const std::vector<glm::mat4> pose = pc.character.pose(seconds);

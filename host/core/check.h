@@ -25,6 +25,33 @@ class InputError : public Error {
   std::string path_;
 };
 
+// What a file said, for an error message: in single quotes, at most 40 characters (then
+// "…"), every byte that is not printable ASCII as \xNN. A message never repeats more of a
+// stranger's file than that (an include of /etc/passwd must not print its first line).
+inline std::string quote_excerpt(const std::string& text) {
+  static const char* hex = "0123456789abcdef";
+  std::string out = "'";
+  const size_t n = text.size() < 40 ? text.size() : 40;
+  for (size_t i = 0; i < n; ++i) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    if (c >= 0x20 && c < 0x7f && c != '\\') {
+      out += static_cast<char>(c);
+    } else {
+      out += "\\x";
+      out += hex[c >> 4];
+      out += hex[c & 15];
+    }
+  }
+  return out + (text.size() > n ? "…'" : "'");
+}
+
+// An animation's time must be a number: NaN or ±inf has no place among the keys (a key
+// search on NaN once read past the key array). Throws Error naming `what` otherwise.
+inline void require_finite_time(double seconds, const std::string& what) {
+  if (!(seconds - seconds == 0.0))  // false for NaN and ±inf, without <cmath>
+    throw Error(what + ": the time " + std::to_string(seconds) + " is not a finite number of seconds");
+}
+
 }  // namespace zrak
 
 // An internal invariant; failing it is a bug in zrak, not bad input.

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <memory>
 #include <mutex>
@@ -107,6 +108,67 @@ std::string write_png(const std::string& path, int width, int height, const std:
   return why;
 }
 
+bool is_png(const void* data, size_t size) {
+  static const unsigned char signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  return size >= 8 && std::memcmp(data, signature, 8) == 0;
+}
+
+// PNG read through libpng's simplified API too: its errors come back as text (OpenImageIO's
+// PNG reader lets libpng print them, a second line beside zrak's), and the size is checked
+// from the header before any pixel is allocated. 8-bit files are sRGB-encoded; 16-bit ones
+// come as libpng's linear values; grey becomes R = G = B; alpha is dropped (not multiplied in).
+std::vector<float> read_png(const std::string& name, const std::vector<char>& bytes, int& width, int& height) {
+  if (!is_png(bytes.data(), bytes.size())) throw InputError(name, "cannot read image: not a PNG file (no PNG signature)");
+  // Every chunk's length must lie within the file before libpng sees it: libpng allocates
+  // what a length field says (a 154-byte file once took 1.9 GB before its error).
+  for (size_t at = 8;;) {
+    if (at + 12 > bytes.size())
+      throw InputError(name, "cannot read image: the PNG ends inside a chunk header at byte " + std::to_string(at));
+    const auto* p = reinterpret_cast<const unsigned char*>(bytes.data()) + at;
+    const size_t length = size_t(p[0]) << 24 | size_t(p[1]) << 16 | size_t(p[2]) << 8 | size_t(p[3]);
+    if (length > bytes.size() - at - 12)
+      throw InputError(name, "cannot read image: PNG chunk " +
+                                 quote_excerpt(std::string(reinterpret_cast<const char*>(p + 4), 4)) + " at byte " +
+                                 std::to_string(at) + " claims " + std::to_string(length) +
+                                 " bytes, more than the file has after it");
+    if (std::memcmp(p + 4, "IEND", 4) == 0) break;
+    at += 12 + length;
+  }
+  png_image image{};
+  image.version = PNG_IMAGE_VERSION;
+  const auto failed = [&](const std::string& what) {
+    const std::string why = image.message[0] ? std::string(image.message) : std::string("libpng failed");
+    png_image_free(&image);
+    return InputError(name, what + why);
+  };
+  if (!png_image_begin_read_from_memory(&image, bytes.data(), bytes.size())) throw failed("cannot read image: ");
+  const bool sixteen = (image.format & PNG_FORMAT_FLAG_LINEAR) != 0;
+  const size_t w = image.width, h = image.height;
+  if (w > size_t(kZrakOiioMaxSide) || h > size_t(kZrakOiioMaxSide) || w * h * 4 > kZrakOiioMaxValues) {
+    png_image_free(&image);
+    throw InputError(name, "the image claims " + std::to_string(w) + "x" + std::to_string(h) +
+                               " pixels: more than zrak reads (sides up to " + std::to_string(kZrakOiioMaxSide) +
+                               ", at most " + std::to_string(kZrakOiioMaxValues) + " channel values, e.g. 8192x8192 RGBA)");
+  }
+  image.format = sixteen ? PNG_FORMAT_LINEAR_RGB_ALPHA : PNG_FORMAT_RGBA;
+  std::vector<float> rgb(w * h * 3);
+  if (sixteen) {
+    std::vector<uint16_t> px(w * h * 4);
+    if (!png_image_finish_read(&image, nullptr, px.data(), 0, nullptr)) throw failed("cannot read image: ");
+    for (size_t i = 0; i < w * h; ++i)
+      for (int c = 0; c < 3; ++c) rgb[i * 3 + c] = px[i * 4 + c] / 65535.0f;
+  } else {
+    std::vector<uint8_t> px(w * h * 4);
+    if (!png_image_finish_read(&image, nullptr, px.data(), 0, nullptr)) throw failed("cannot read image: ");
+    for (size_t i = 0; i < w * h; ++i)
+      for (int c = 0; c < 3; ++c) rgb[i * 3 + c] = srgb_to_linear(px[i * 4 + c] / 255.0f);
+  }
+  png_image_free(&image);
+  width = static_cast<int>(w);
+  height = static_cast<int>(h);
+  return rgb;
+}
+
 }  // namespace
 
 float srgb_to_linear(float c) {
@@ -128,42 +190,39 @@ void write_image(const std::string& path, int width, int height, const std::vect
                 "x" + std::to_string(height) + " RGB image");
 
   // OIIO's own message for a missing directory is vague ("Could not open file"); say which.
-  const fs::path target(path);
+  const fs::path target(output_target(path));
   const fs::path dir = target.parent_path().empty() ? fs::path(".") : target.parent_path();
   std::error_code ec;
   if (!fs::is_directory(dir, ec))
     throw Error(path + ": cannot write: directory " + dir.string() + " does not exist");
 
-  // temporary_path_for keeps the extension last, so OIIO picks the writer from it.
-  const std::string ext = lower(target.extension().string());
-  const std::string tmp = temporary_path_for(path);
+  // A device or FIFO without an extension (-o /dev/stdout) gets a PNG.
+  std::string ext = lower(target.extension().string());
+  if (ext.empty() && fs::exists(target, ec) && !fs::is_regular_file(target, ec)) ext = ".png";
   const bool as_float = is_float_format(ext);
   std::vector<uint8_t> srgb;
   if (!as_float) {
     srgb.resize(rgb.size());
     std::transform(rgb.begin(), rgb.end(), srgb.begin(), encode_srgb8);
   }
-  std::string why;
-  if (ext == ".png") {
-    why = write_png(tmp, width, height, srgb);
-  } else {
-    const OiioModule& m = oiio();
-    char message[kMessageSize] = "";
-    if (!m.write(tmp.c_str(), width, height, as_float ? 1 : 0, as_float ? static_cast<const void*>(rgb.data())
-                                                                           : static_cast<const void*>(srgb.data()),
-                 message, sizeof message)) {
-      why = message;
-      if (why == "no image format for this extension") {
-        std::remove(tmp.c_str());
-        throw Error(path + ": cannot write: no image format for the extension '" + ext + "'");
+  // The temporary keeps the extension last, so OIIO picks the writer from it.
+  write_output(path, [&](const std::string& tmp) {
+    std::string why;
+    if (ext == ".png") {
+      why = write_png(tmp, width, height, srgb);
+    } else {
+      const OiioModule& m = oiio();
+      char message[kMessageSize] = "";
+      if (!m.write(tmp.c_str(), width, height, as_float ? 1 : 0,
+                   as_float ? static_cast<const void*>(rgb.data()) : static_cast<const void*>(srgb.data()), message,
+                   sizeof message)) {
+        why = message;
+        if (why == "no image format for this extension")
+          throw Error(path + ": cannot write: no image format for the extension '" + ext + "'");
       }
     }
-  }
-  if (!why.empty()) {
-    std::remove(tmp.c_str());
-    throw Error(path + ": cannot write image: " + why);
-  }
-  commit_temporary(tmp, path);
+    if (!why.empty()) throw Error(path + ": cannot write image: " + why);
+  });
 }
 
 bool render_text(std::vector<float>& rgb, int width, int height, const std::vector<TextLabel>& labels,
@@ -207,8 +266,10 @@ std::vector<float> to_linear_rgb(const ZrakOiioImage& image, int& width, int& he
 }  // namespace
 
 std::vector<float> read_image(const std::string& path, int& width, int& height) {
+  require_within_read_root(path);
   std::error_code ec;
   if (!fs::exists(path, ec)) throw InputError(path, "cannot open image: no such file");
+  if (lower(fs::path(path).extension().string()) == ".png") return read_png(path, read_file(path), width, height);
   ZrakOiioImage image{};
   char message[kMessageSize] = "";
   if (!oiio().read(path.c_str(), &image, message, sizeof message)) throw InputError(path, message);
@@ -217,6 +278,10 @@ std::vector<float> read_image(const std::string& path, int& width, int& height) 
 
 std::vector<float> read_image_from_memory(const std::string& name, const void* data, size_t size,
                                           const std::string& format_hint, int& width, int& height) {
+  if (is_png(data, size)) {
+    const char* bytes = static_cast<const char*>(data);
+    return read_png(name, std::vector<char>(bytes, bytes + size), width, height);
+  }
   ZrakOiioImage image{};
   char message[kMessageSize] = "";
   if (!oiio().read_memory(data, size, format_hint.c_str(), &image, message, sizeof message))

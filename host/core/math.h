@@ -61,6 +61,15 @@ inline bool is_finite(const Vec3& v) {
   return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
 
+// The largest coordinate zrak accepts, in any space: |x| <= 1e18. Within it every extent,
+// difference and area the kd-tree builder and the kernels compute stays finite in float
+// (2e18 wide, 4e36 square: below FLT_MAX ≈ 3.4e38); a scene that needs more is out of
+// float's precision anyway. Loaders refuse vertices beyond it with the file and vertex.
+constexpr float kMaxCoordinate = 1e18f;
+inline bool within_coordinate_limit(const Vec3& v) {
+  return std::fabs(v.x) <= kMaxCoordinate && std::fabs(v.y) <= kMaxCoordinate && std::fabs(v.z) <= kMaxCoordinate;
+}
+
 // The box around `b`'s eight corners transformed by `m` (empty stays empty), widened by a
 // few ulps: the corners were rounded to float, and the box must still hold every point a
 // transformed ray can reach inside `b`.

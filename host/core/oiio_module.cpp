@@ -50,7 +50,16 @@ std::string lower(std::string s) {
 int read_opened(OIIO::ImageInput& in, ZrakOiioImage* out, char* error, size_t error_size) {
   const OIIO::ImageSpec& spec = in.spec();
   if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0) return fail("image has no pixels", error, error_size);
+  // The size comes from the file's header, before any pixel: a 24 KB PNG may claim
+  // 100000². Refuse what zrak would not keep rather than allocate for it first.
   const size_t n = size_t(spec.width) * size_t(spec.height) * size_t(spec.nchannels);
+  if (spec.width > kZrakOiioMaxSide || spec.height > kZrakOiioMaxSide || spec.nchannels > 64 ||
+      n > kZrakOiioMaxValues)
+    return fail("the image claims " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + " pixels of " +
+                    std::to_string(spec.nchannels) + " channels: more than zrak reads (sides up to " +
+                    std::to_string(kZrakOiioMaxSide) + ", at most " + std::to_string(kZrakOiioMaxValues) +
+                    " channel values, e.g. 8192x8192 RGBA)",
+                error, error_size);
   float* pixels = static_cast<float*>(std::malloc(n * sizeof(float)));
   if (!pixels) return fail("out of memory for the image's pixels", error, error_size);
   if (!in.read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels)) {

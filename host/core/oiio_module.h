@@ -6,6 +6,11 @@
 
 extern "C" {
 
+// The largest image the readers accept, checked against the file's header before any pixel
+// is allocated: sides up to 65536 and at most 2^28 channel values (1 GiB as floats).
+enum { kZrakOiioMaxSide = 65536 };
+static const size_t kZrakOiioMaxValues = size_t(1) << 28;
+
 struct ZrakOiioImage {
   float* pixels;    // width × height × channels floats, freed with zrak_oiio_free
   int width, height, channels;

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <climits>
 #include <cstring>
+#include <deque>
 #include <numeric>
 
 #include "host/core/check.h"
@@ -118,7 +119,11 @@ struct Renderer::FrameWork {
   size_t capacity = 0;         // rays per path queue
   size_t shadow_capacity = 0;  // rays in the shadow queue
   RenderStats stats;
-  std::vector<std::pair<Stage, ClHandle<cl_event>>> events;  // released however the frame ends
+  // Released however the frame ends. A deque: timed()'s pointer is written by the driver only
+  // when the kernel is enqueued, after the sort kernels' own timed() calls (RayTracer::enqueue_*'s
+  // EventSink) have added theirs; a vector's growth moved the element and PoCL wrote the event
+  // into freed memory (make test-sanitize: leaked events in the sorted-queue test).
+  std::deque<std::pair<Stage, ClHandle<cl_event>>> events;
 
   cl_event* timed(Stage s) {
     events.emplace_back(s, ClHandle<cl_event>());

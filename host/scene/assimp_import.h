@@ -24,6 +24,8 @@ struct File {
 // triangulated, identical vertices joined, smooth normals where the file has none, points and
 // lines split into parts of their own. With `pretransform`, node transforms are baked into the
 // vertices and parts merged by material (Assimp's PreTransformVertices: node names are lost).
+// Assimp runs in the importer process (import_process.h): its crashes, aborts, hangs and
+// memory blow-ups are InputErrors naming the file, like its own errors.
 File read(const std::string& path, bool pretransform);
 
 // One aiMesh placed by a transform (the product of its nodes' transforms).

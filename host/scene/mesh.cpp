@@ -1,6 +1,8 @@
 #include "host/scene/mesh.h"
 #include "host/scene/assimp_import.h"
-#include "host/scene/ply_check.h"
+#include "host/scene/gltf_check.h"
+#include "host/scene/import_process.h"
+#include "host/scene/ply_reader.h"
 
 #include <algorithm>
 #include <cctype>
@@ -44,16 +46,10 @@ std::string format_vec(const Vec2& v) {
   return s.str();
 }
 
-std::string lower_extension(const std::string& path) {
-  std::string ext = fs::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return ext;
-}
-
 // Assimp's own message for a missing file is "Unable to open file"; checking first gives the
 // user the reason (no such file, a directory, permissions) in our words.
 void require_readable_file(const std::string& path) {
+  require_within_read_root(path);
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);
   if (!fs::exists(st)) throw InputError(path, "cannot open file: no such file");
@@ -122,23 +118,24 @@ File read(const std::string& path, bool pretransform) {
   require_readable_file(path);
   // Assimp rejects an empty file as "too small" (OBJ) or unknown; it simply has no triangles.
   if (file_is_empty(path)) throw InputError(path, "contains no triangles (the file is empty)");
-  if (lower_extension(path) == ".ply") check_ply_structure(path);
+  // PLY is zrak's own (ply_reader.h): Assimp 5.2 aborts or crashes on valid and malformed PLYs.
+  if (lower_extension(path) == ".ply")
+    throw InputError(path, "PLY files are read by zrak's PLY reader as meshes and models, not through Assimp "
+                           "(a PLY has no skeleton or animation to be a character)");
+  // Assimp fetches no URL and loads a glTF whose buffer it cannot open as an empty scene.
+  check_gltf_references(path);
 
   // Not aiProcess_FindInvalidData: it would quietly drop NaN/inf that validate_mesh must report.
-  // Not aiProcess_ValidateDataStructure: on a file with no geometry or only points it fails with
-  // Assimp-internal messages; validate_mesh checks what we rely on (indices, finiteness).
+  // aiProcess_ValidateDataStructure runs first, where it does not refuse valid files
+  // (import_wire.h's read_scene says where it would, and what is done there instead).
   // Not aiProcess_FindDegenerates or aiProcess_ImproveCacheLocality: they drop or reorder
   // triangles, and ids should follow the file as far as Assimp allows (PreTransformVertices
   // may still reorder whole parts, grouping them by material).
   unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
                    aiProcess_GenSmoothNormals | aiProcess_SortByPType;
   if (pretransform) flags |= aiProcess_PreTransformVertices;
-  File file;
-  file.importer = std::make_unique<Assimp::Importer>();
-  file.scene = file.importer->ReadFile(path, flags);
-  if (file.scene == nullptr)
-    throw InputError(path, std::string("cannot load: ") + file.importer->GetErrorString());
-  return file;
+  // In the importer process (import_process.h): Assimp's crashes are not zrak's.
+  return import_scene(path, flags);
 }
 
 std::vector<Part> all_parts(const aiScene& scene) {
@@ -244,6 +241,9 @@ void validate_mesh(Mesh& mesh) {
     if (!is_finite(mesh.positions[i]))
       throw InputError(name, "vertex " + std::to_string(i) + " (0-based) has a non-finite coordinate " +
                                  format_vec(mesh.positions[i]));
+    else if (!within_coordinate_limit(mesh.positions[i]))
+      throw InputError(name, "vertex " + std::to_string(i) + " (0-based) has a coordinate beyond ±1e18 " +
+                                 format_vec(mesh.positions[i]) + " (zrak's limit: |x| <= 1e18)");
   for (size_t i = 0; i < mesh.uvs.size(); ++i)
     if (!std::isfinite(mesh.uvs[i].x) || !std::isfinite(mesh.uvs[i].y))
       throw InputError(name, "vertex " + std::to_string(i) +
@@ -264,6 +264,9 @@ Mesh load_mesh(const std::string& path) {
   Mesh mesh;
   if (lower_extension(path) == ".tri") {
     mesh = load_tri(path);
+  } else if (lower_extension(path) == ".ply") {
+    require_readable_file(path);
+    mesh = read_ply(path);  // validated
   } else {
     const assimp_import::File file = assimp_import::read(path, /*pretransform=*/true);
     mesh = assimp_import::merge_parts(path, *file.scene, assimp_import::all_parts(*file.scene));

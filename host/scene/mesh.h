@@ -1,5 +1,6 @@
-// Triangle meshes and their loaders: any file Assimp reads (OBJ, PLY, 3DS, glTF, …) and
-// zrak's raw `.tri` format (little-endian float32, 9 per triangle: v0 v1 v2; id = index).
+// Triangle meshes and their loaders: PLY by zrak's own reader (ply_reader.h), any other file
+// Assimp reads (OBJ, 3DS, glTF, …, in the importer's process: import_process.h) and zrak's
+// raw `.tri` format (little-endian float32, 9 per triangle: v0 v1 v2; id = index).
 #pragma once
 
 #include <cstdint>
@@ -46,7 +47,7 @@ bool is_degenerate(const Vec3& a, const Vec3& b, const Vec3& c);
 // with a warning, rather than rejected: they carry no information the positions lack.
 void validate_mesh(Mesh& mesh);
 
-// Loads by extension: `.tri` raw, anything else through Assimp (triangulated; per-vertex
+// Loads by extension: `.tri` raw, `.ply` by read_ply, anything else through Assimp (triangulated; per-vertex
 // normals and UVs kept; smooth normals generated where the file has none). Every failure is
 // a zrak::InputError naming the file: unreadable, malformed, no triangles, non-finite vertex.
 Mesh load_mesh(const std::string& path);

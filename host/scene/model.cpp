@@ -21,7 +21,7 @@
 //     UV channel 0 exists in a Mesh. Assimp flips glTF's v, so v = 0 is the bottom everywhere.
 //   - Per-vertex colours (PLY, OBJ's "v x y z r g b", glTF COLOR_0) are ignored: the shading
 //     model (docs/architecture.md, "Shading model") has no vertex colour; such a file is
-//     shaded with its material (Assimp's PLY default: grey).
+//     shaded with its material (a PLY's: white, as Assimp gave it).
 //   - Emission (OBJ Ke, glTF emissive) is not a surface parameter of that model and is ignored
 //     here; the OBJ convention (obj_convention.cpp) reads Ke for its light objects.
 //
@@ -353,6 +353,22 @@ MeshObject load_model(const std::string& path, Scene& scene) {
   if (lower(fs::path(path).extension().string()) == ".tri") {
     object.mesh = load_mesh(path);
     object.triangle_material.assign(object.mesh.triangle_count(), 0);
+    return object;
+  }
+
+  // A PLY is read by zrak's own reader (load_mesh, ply_reader.h), never by Assimp. Its one
+  // material is what Assimp's PLY importer gave every PLY (no name; diffuse and specular
+  // white, no shininess, opacity or illum) as from_phong maps it.
+  if (lower(fs::path(path).extension().string()) == ".ply") {
+    object.mesh = load_mesh(path);
+    Material mat;
+    mat.name = fs::path(path).filename().string() + ":";
+    mat.color.constant = Vec3(1.0f);
+    mat.kd = MaterialParam::value(1.0f);
+    mat.ks = MaterialParam::value(1.0f);
+    mat.kt = MaterialParam::value(0.0f);
+    object.triangle_material.assign(object.mesh.triangle_count(), static_cast<uint32_t>(scene.materials.size()));
+    scene.materials.push_back(std::move(mat));
     return object;
   }
 

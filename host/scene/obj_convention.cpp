@@ -65,6 +65,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "host/core/check.h"
+#include "host/core/file_io.h"
 #include "host/core/log.h"
 #include "host/scene/assimp_import.h"
 #include "host/scene/model_materials.h"
@@ -217,6 +218,7 @@ bool uses_obj_convention(const std::string& path) {
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   if (ext != ".obj") return false;
+  require_within_read_root(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "cannot open file");
 

@@ -4,6 +4,8 @@
 #include <cctype>
 #include <filesystem>
 
+#include "host/core/check.h"
+#include "host/core/file_io.h"
 #include "host/scene/model.h"
 #include "host/scene/obj_convention.h"
 #include "host/scene/scene_json.h"
@@ -11,10 +13,12 @@
 namespace zrak {
 
 Scene load_scene(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  const std::string ext = lower_extension(path);
   if (ext == ".json") return load_scene_json(path);
   if (ext == ".obj" && uses_obj_convention(path)) return load_obj_convention(path);
+  // Never a model for Assimp to guess at ("No suitable reader", "OBJ: invalid face index").
+  if (ext == ".aff")
+    throw InputError(path, "an AFF (BART) animation: load it with load_animated_scene (host/animated/animated_scene.h)");
 
   Scene scene;
   scene.source = path;

@@ -39,6 +39,9 @@ SceneGeometry bake_geometry(const std::vector<MeshObject>& meshes, const std::ve
     const uint32_t base = static_cast<uint32_t>(g.mesh.positions.size());
     for (size_t v = 0; v < o.mesh.positions.size(); ++v) {
       g.mesh.positions.push_back(Vec3(m * Vec4(o.mesh.positions[v], 1.0f)));
+      if (!within_coordinate_limit(g.mesh.positions.back()))  // NaN fails too
+        throw Error(source + ": object '" + o.name + "': its transform puts vertex " + std::to_string(v) +
+                    " beyond ±1e18 (zrak's limit on coordinates: |x| <= 1e18)");
       if (!o.mesh.normals.empty()) {
         const Vec3 n = normal_from_object * o.mesh.normals[v];
         g.mesh.normals.push_back(glm::dot(n, n) > 0.0f ? glm::normalize(n) : n);

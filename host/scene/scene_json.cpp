@@ -464,6 +464,9 @@ class SceneLoader {
     sphere.radius *= scale;
     if (!is_finite(sphere.center) || !std::isfinite(sphere.radius))
       o.fail("the transformed sphere is out of float range");
+    if (!within_coordinate_limit(sphere.center + Vec3(sphere.radius)) ||
+        !within_coordinate_limit(sphere.center - Vec3(sphere.radius)))
+      o.fail("the transformed sphere reaches beyond ±1e18 (zrak's limit on coordinates: |x| <= 1e18)");
     if (o.has("name")) sphere.name = o["name"].string();
     sphere.group = group;
     if (o.has("material")) sphere.material = material(o["material"]);

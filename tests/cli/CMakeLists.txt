@@ -160,6 +160,8 @@ zrak_cli_script("bart: the --csv rows and the --out frames" bart_outputs_test.sh
   ${ZRAK_BIN} ${PROJECT_SOURCE_DIR}/scenes/bart/robots/aff/Robot.aff ${CMAKE_CURRENT_BINARY_DIR}/bart-outputs)
 zrak_cli_script("render --frames: the frame files" render_frames_test.sh
   ${ZRAK_BIN} ${PROJECT_SOURCE_DIR}/scenes/characters/dwarf/dwarf1.ms3d ${CMAKE_CURRENT_BINARY_DIR}/render-frames)
+zrak_cli_script("render: a crash, abort, hang or blow-up of the model importer is one error" importer_faults_test.sh
+  ${ZRAK_BIN} ${CMAKE_CURRENT_BINARY_DIR}/importer-faults)
 # bench --demos always measures 512² with the area light and with 4x AA (14 cases, ~30 s on
 # 2 cores, whatever --sizes says): only when asked for.
 option(ZRAK_SLOW_CLI_TESTS "Also run the slow CLI tests (zrak bench --demos, ~30 s)" OFF)
@@ -176,3 +178,59 @@ add_test(NAME "cli: startup: OpenImageIO only when a format needs it" COMMAND ba
   ${CMAKE_CURRENT_SOURCE_DIR}/startup_libraries_test.sh ${ZRAK_BIN} ${CMAKE_CURRENT_BINARY_DIR}/startup)
 set_tests_properties("cli: startup: OpenImageIO only when a format needs it" PROPERTIES
   ENVIRONMENT "ZRAK_CACHE_DIR=${CMAKE_BINARY_DIR}/test-kernel-cache")
+
+# Untrusted input (issue 11): each reproducer gives one message and exit 1, never a crash.
+set(HOSTILE ${PROJECT_SOURCE_DIR}/tests/data/hostile)
+file(WRITE ${BAD}/huge_coordinate.obj "v 0 0 0\nv 1 0 0\nv 2e38 -2e38 1\nv 0 1 0\nf 1 2 4\nf 1 2 3\n")
+zrak_cli_failure("render: a vertex beyond ±1e18" "huge_coordinate\\.obj: vertex [0-9]+ \\(0-based\\) has a coordinate beyond ±1e18"
+  ${ZRAK_BIN} render ${BAD}/huge_coordinate.obj -o ${BAD}/x.png --size 8)
+foreach(t nan inf -inf)
+  zrak_cli_failure("render --time ${t}" "--time: must be a finite number, not '${t}'"
+    ${ZRAK_BIN} render ${PROJECT_SOURCE_DIR}/scenes/characters/dwarf/dwarf1.ms3d --time ${t} -o ${BAD}/x.png --size 8)
+endforeach()
+zrak_cli_run("render X.aff without --time: its frame at 0 s" "Robot\\.aff at 0\\.000 s"
+  ${ZRAK_BIN} render ${PROJECT_SOURCE_DIR}/scenes/bart/robots/aff/Robot.aff -o ${CMAKE_CURRENT_BINARY_DIR}/robot0.png
+  --size 16)
+file(WRITE ${BAD}/billion_frames.aff "v\nfrom 0 0 -5\nat 0 0 0\nup 0 1 0\nangle 40\nhither 0.1\nresolution 8 8\n"
+  "l 0 5 -5\na 0 10 1000000000\nf 1 1 1 1 0 0 0 0\ns 0 0 0 1\n")
+zrak_cli_failure("bart: a billion frames needs a range" "billion_frames\\.aff has 1000000000 frames, more than 'all' renders"
+  ${ZRAK_BIN} bart ${BAD}/billion_frames.aff --size 8)
+zrak_cli_failure("render --frames: a frame number past int" "--frames '0:99999999999': expected all, A:B or N"
+  ${ZRAK_BIN} render ${BAD}/billion_frames.aff --frames 0:99999999999 -o ${BAD}/f%d.png --size 8)
+zrak_cli_failure("trace: rays from /dev/zero" "/dev/zero: ray 0: direction is \\(0, 0, 0\\)"
+  ${ZRAK_BIN} trace --mesh ${BAD}/one_triangle.obj --rays /dev/zero --out ${BAD}/hits.bin)
+file(WRITE ${BAD}/huge_texture.json "{ \"materials\": { \"t\": { \"color\": { \"texture\": \"${HOSTILE}/huge_header.png\" } } },\n"
+  "  \"objects\": [ { \"mesh\": \"one_triangle.obj\", \"material\": \"t\" } ] }\n")
+zrak_cli_failure("render: a PNG that claims 15000x15000" "huge_header\\.png: the image claims 15000x15000 pixels: more than zrak reads"
+  ${ZRAK_BIN} render ${BAD}/huge_texture.json -o ${BAD}/x.png --size 8)
+file(WRITE ${BAD}/truncated_texture.json "{ \"materials\": { \"t\": { \"color\": { \"texture\": \"${HOSTILE}/truncated_pixels.png\" } } },\n"
+  "  \"objects\": [ { \"mesh\": \"one_triangle.obj\", \"material\": \"t\" } ] }\n")
+add_test(NAME "cli: render: a truncated PNG texture, one line of error" COMMAND bash
+  ${CMAKE_CURRENT_SOURCE_DIR}/expect_one_line.sh "truncated_pixels\\.png: "
+  ${ZRAK_BIN} render ${BAD}/truncated_texture.json -o ${BAD}/x.png --size 8)
+file(WRITE ${BAD}/url_buffer.gltf "{ \"asset\": { \"version\": \"2.0\" }, \"buffers\": [ { \"uri\": \"https://example.com/mesh.bin\", \"byteLength\": 36 } ],\n"
+  "  \"bufferViews\": [ { \"buffer\": 0, \"byteLength\": 36 } ],\n"
+  "  \"accessors\": [ { \"bufferView\": 0, \"componentType\": 5126, \"count\": 3, \"type\": \"VEC3\", \"min\": [0,0,0], \"max\": [1,1,0] } ],\n"
+  "  \"meshes\": [ { \"primitives\": [ { \"attributes\": { \"POSITION\": 0 } } ] } ], \"nodes\": [ { \"mesh\": 0 } ],\n"
+  "  \"scenes\": [ { \"nodes\": [0] } ], \"scene\": 0 }\n")
+zrak_cli_failure("render: a glTF buffer at a URL" "url_buffer\\.gltf: buffer 0's uri 'https://example\\.com/mesh\\.bin' is a URL \\(https:\\)"
+  ${ZRAK_BIN} render ${BAD}/url_buffer.gltf -o ${BAD}/x.png --size 8)
+# --root: a scene's includes may not leave it; without --root the error quotes at most 40
+# characters of what it read.
+file(MAKE_DIRECTORY ${BAD}/rooted)
+file(WRITE ${BAD}/rooted/escape.aff "v\nfrom 0 0 -5\nat 0 0 0\nup 0 1 0\nangle 40\nhither 0.1\nresolution 8 8\n"
+  "i 0 ../../../../../../../../../../../../etc/passwd\n")
+zrak_cli_failure("render --root: an include outside the root" "etc/passwd: is outside the directory scenes may read from \\(--root"
+  ${ZRAK_BIN} render ${BAD}/rooted/escape.aff --root ${BAD}/rooted -o ${BAD}/x.png --size 8)
+file(WRITE ${BAD}/long_line.aff "v\nfrom 0 0 -5\nat 0 0 0\nup 0 1 0\nangle 40\nhither 0.1\nresolution 8 8\n"
+  "root:x:0:0:root:/root:/bin/bash-and-then-a-great-deal-more-text-that-must-not-be-quoted\n")
+zrak_cli_failure("render: an unknown AFF command is quoted short" "unknown command 'root:x:0:0:root:/root:/bin/bash-and-then…' ?$"
+  ${ZRAK_BIN} render ${BAD}/long_line.aff -o ${BAD}/x.png --size 8)
+zrak_cli_script("render -o: symbolic links written through, devices in place" output_files_test.sh
+  ${ZRAK_BIN} ${PROJECT_SOURCE_DIR}/scenes/cornell_spheres.json ${CMAKE_CURRENT_BINARY_DIR}/output-files)
+file(WRITE ${BAD}/outside.mtl "newmtl red\nKd 1 0 0\n")
+file(WRITE ${BAD}/rooted/mtl_outside.obj "mtllib ../outside.mtl\nusemtl red\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+zrak_cli_failure("render --root: an OBJ's MTL file outside the root" "mtl_outside\\.obj: .*outside\\.mtl, which is outside the directory scenes may read from \\(--root"
+  ${ZRAK_BIN} render ${BAD}/rooted/mtl_outside.obj --root ${BAD}/rooted -o ${BAD}/x.png --size 8)
+zrak_cli_run("render without --root: the same OBJ reads its MTL" "zrak render: .*mtl_outside\\.obj"
+  ${ZRAK_BIN} render ${BAD}/rooted/mtl_outside.obj -o ${BAD}/x.png --size 8)

@@ -21,10 +21,15 @@ add_library(zrak_thesis_fps STATIC thesis_fps.cpp)
 target_include_directories(zrak_thesis_fps PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(zrak_thesis_fps PUBLIC zrak_core)
 
+# The rays file `zrak trace` reads: a library of its own, so tests/fuzz can read it without a device.
+add_library(zrak_ray_file STATIC ray_file.cpp)
+target_link_libraries(zrak_ray_file PUBLIC zrak_core)
+
 add_executable(zrak main.cpp devices.cpp trace.cpp render.cpp animate.cpp bart.cpp frames.cpp bench.cpp bench_scene.cpp
   bench_demos.cpp)
 target_link_libraries(zrak PRIVATE zrak_demos)
 target_link_libraries(zrak PRIVATE zrak_thesis_fps)
+target_link_libraries(zrak PRIVATE zrak_ray_file)
 target_link_libraries(zrak PRIVATE zrak_render zrak_animated CLI11::CLI11)
 if(TARGET zrak_embree)
   target_link_libraries(zrak PRIVATE zrak_embree)

@@ -23,7 +23,7 @@ int run_render_animation(const RenderOptions& o) {
   ClContext cl(select_device(o.device));
   Renderer renderer(cl, a.scene);
   std::vector<float> rgb;
-  if (o.has_time) {
+  if (o.frames.empty()) {  // --time T, or an AFF scene at 0 s
     check_writable_path(o.out);
     const FrameTimes f = render_frame(a, renderer, settings, 0, o.time, &rgb);
     write_image(o.out, settings.width, settings.height, rgb);

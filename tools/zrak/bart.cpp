@@ -43,6 +43,7 @@ double flat_rebuild_ms(const Scene& scene) {
 }  // namespace
 
 int run_bart(const BartOptions& o) {
+  set_read_root(o.root);
   const auto t_load = Clock::now();
   AnimatedScene a = load_animated_scene(o.input);
   if (!a.aff) throw Error(o.input + ": zrak bart reads BART's AFF scenes (.aff)");

@@ -15,6 +15,7 @@ int run_trace(const TraceOptions& o);
 
 struct RenderOptions {
   std::string input, out, device;
+  std::string root;  // --root: read only files inside it ("" anywhere)
   int width = 0, height = 0;  // 0: the scene's settings
   // Negative: the scene's settings.
   int spp = -1, area_samples = -1, glossy_samples = -1, depth = -1, tile = -1;
@@ -32,6 +33,7 @@ int run_render_animation(const RenderOptions& o);
 
 struct BartOptions {
   std::string input, out_dir, frames = "all", device, csv;
+  std::string root;  // --root
   int width = 0, height = 0;
   bool rebuild = false;  // also time one flat kd-tree rebuilt per frame
 };

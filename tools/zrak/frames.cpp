@@ -16,10 +16,17 @@ namespace zrak::cli {
 // "all", "A:B" (inclusive) or "N", within the animation's frame_count frames.
 FrameRange parse_frames(const std::string& spec, int frame_count, const std::string& source) {
   FrameRange r{0, frame_count - 1};
-  if (spec != "all") {
+  if (spec == "all") {
+    // A file may claim any number of frames (AFF allows 2^30): "all" of a billion would
+    // render until killed, so past this many the range must be asked for.
+    constexpr int kMaxAll = 100000;
+    if (frame_count > kMaxAll)
+      throw Error("--frames all: " + source + " has " + std::to_string(frame_count) +
+                  " frames, more than 'all' renders (" + std::to_string(kMaxAll) + "); give a range A:B");
+  } else {
     const std::smatch m = [&] {
       std::smatch match;
-      static const std::regex pattern(R"((\d+)(?::(\d+))?)");
+      static const std::regex pattern(R"((\d{1,9})(?::(\d{1,9}))?)");  // 9 digits: within int
       if (!std::regex_match(spec, match, pattern)) throw Error("--frames '" + spec + "': expected all, A:B or N");
       return match;
     }();

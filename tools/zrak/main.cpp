@@ -2,6 +2,8 @@
 #include <CLI/CLI.hpp>
 
 #include <charconv>
+#include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <string_view>
 #include <exception>
@@ -12,6 +14,18 @@
 #include "host/core/image_size.h"
 #include "tools/zrak/bench.h"
 #include "tools/zrak/commands.h"
+
+namespace {
+// A number that is finite: CLI11 reads "nan" and "inf" as numbers, which no option wants.
+const CLI::Validator kFinite(
+    [](std::string& s) -> std::string {
+      char* end = nullptr;
+      const double v = std::strtod(s.c_str(), &end);
+      if (end == s.c_str() || *end != '\0' || !std::isfinite(v)) return "must be a finite number, not '" + s + "'";
+      return {};
+    },
+    "FINITE");
+}  // namespace
 
 int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // tables appear line by line, also through a pipe
@@ -37,11 +51,14 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--seed", render.seed, "Random seed")->check(CLI::Range(0LL, 4294967295LL));
   render_cmd->add_flag("--preview", render.preview, "Material colour × |N·V| only, no lights");
   CLI::Option* time_opt = render_cmd->add_option("--time", render.time,
-      "Animated scenes (AFF, characters): render the frame at T seconds");
+      "Animated scenes (AFF, characters): render the frame at T seconds")->check(kFinite);
   CLI::Option* frames_opt = render_cmd->add_option("--frames", render.frames,
       "Animated scenes: render frames A:B (or all) to -o DIR/frame_%04d.png");
   time_opt->excludes(frames_opt);
   render_cmd->add_option("--device", render.device, "Device index or name substring (default: ZRAK_DEVICE, then the first GPU)");
+  render_cmd->add_option("--root", render.root,
+                         "Read only files inside DIR: includes, models, textures elsewhere are refused (for scenes "
+                         "from strangers)");
 
   zrak::cli::BartOptions bart;
   std::string bart_size;
@@ -53,6 +70,7 @@ int main(int argc, char** argv) {
   bart_cmd->add_option("--csv", bart.csv, "Write per-frame times to this CSV file");
   bart_cmd->add_flag("--rebuild", bart.rebuild, "Also time one flat kd-tree rebuilt per frame (for comparison)");
   bart_cmd->add_option("--device", bart.device, "Device index or name substring");
+  bart_cmd->add_option("--root", bart.root, "Read only files inside DIR (includes and textures elsewhere are refused)");
 
   zrak::cli::TraceOptions trace;
   CLI::App* trace_cmd = app.add_subcommand("trace", "Trace rays from a file against a mesh (the ray-query interface)");
@@ -85,7 +103,7 @@ int main(int argc, char** argv) {
   bench_cmd->add_option("--device", bench.device, "Device index or name substring");
   bench_cmd->add_option("--kd-intersect-cost", bench.kd.intersect_cost,
                         "With --mesh: the SAH's cost of a primitive test (a node step costs 1)")
-      ->check(CLI::PositiveNumber);
+      ->check(kFinite & CLI::PositiveNumber);
   bench_cmd->add_option("--kd-empty-bonus", bench.kd.empty_bonus,
                         "With --mesh: the SAH's discount for cutting off empty space")
       ->check(CLI::Range(0.0f, 0.99f));

@@ -35,7 +35,9 @@ RenderSettings settings_for(const Scene& scene, const RenderOptions& o) {
 }
 
 int run_render(const RenderOptions& o) {
-  if (o.has_time || !o.frames.empty()) return run_render_animation(o);
+  set_read_root(o.root);
+  // An AFF file is an animation even without --time: its frame at 0 s (or --time's).
+  if (o.has_time || !o.frames.empty() || lower_extension(o.input) == ".aff") return run_render_animation(o);
   using Clock = std::chrono::steady_clock;
   check_writable_path(o.out);
   const auto t0 = Clock::now();

@@ -13,43 +13,13 @@
 #include "host/render/ray_tracer.h"
 #include "host/scene/mesh.h"
 #include "tools/zrak/commands.h"
+#include "tools/zrak/ray_file.h"
 
 namespace zrak::cli {
 namespace {
 
 // Rays go to the device in batches of this many (128 MiB of rays).
 constexpr size_t kTraceBatch = size_t(1) << 22;
-
-std::vector<DevRay> read_rays(const std::string& path) {
-  static_assert(sizeof(DevRay) == 32, "RAYS.bin records are 8 float32");
-  const std::vector<char> bytes = read_file(path);
-  if (bytes.size() % sizeof(DevRay) != 0)
-    throw InputError(path, "size " + std::to_string(bytes.size()) +
-                               " bytes is not a multiple of 32 (8 float32 per ray: ox oy oz tmin dx dy dz tmax)");
-  std::vector<DevRay> rays(bytes.size() / sizeof(DevRay));
-  if (!rays.empty()) std::memcpy(rays.data(), bytes.data(), bytes.size());
-  for (size_t i = 0; i < rays.size(); ++i) {
-    const DevRay& r = rays[i];
-    const float v[8] = {r.org_tmin.x, r.org_tmin.y, r.org_tmin.z, r.org_tmin.w,
-                        r.dir_tmax.x, r.dir_tmax.y, r.dir_tmax.z, r.dir_tmax.w};
-    for (int k = 0; k < 8; ++k) {
-      // tmax may be +infinity; everything else must be a finite number.
-      const bool ok = k == 7 ? !std::isnan(v[k]) : std::isfinite(v[k]);
-      if (!ok) {
-        static const char* names[8] = {"ox", "oy", "oz", "tmin", "dx", "dy", "dz", "tmax"};
-        throw InputError(path, "ray " + std::to_string(i) + ": " + names[k] + " is " + std::to_string(v[k]) +
-                                   " (expected a finite number" + (k == 7 ? " or +inf" : "") + ")");
-      }
-    }
-    if (v[4] == 0.0f && v[5] == 0.0f && v[6] == 0.0f)
-      throw InputError(path, "ray " + std::to_string(i) + ": direction is (0, 0, 0)");
-    if (v[3] < 0.0f)
-      throw InputError(path, "ray " + std::to_string(i) + ": tmin is " + std::to_string(v[3]) +
-                                 " (expected tmin >= 0: hits behind the origin are not searched)");
-    if (v[7] == -kInfinity) throw InputError(path, "ray " + std::to_string(i) + ": tmax is -inf");
-  }
-  return rays;
-}
 
 }  // namespace
 

@@ -186,3 +186,33 @@ TEST_CASE("clip_triangle_bounds is the exact box of the clipped triangle", "[acc
   box.max = {4, 4, 1};
   CHECK(clip_triangle_bounds(a, b, c, box).empty());
 }
+
+// Issue 11's reproducer: finite coordinates of ±2e38 made the binned SAH's extent overflow to
+// infinity, its bin scale 0 and inf · 0 a NaN bin index (INT_MIN): a write far outside the
+// bin counts, a segfault in Release. zrak accepts |x| <= 1e18 (host/core/math.h), and there
+// the build works with the extents at their largest.
+TEST_CASE("kd-tree: coordinates at the limit build, beyond it are refused", "[accel]") {
+  // A soup big enough for binned nodes (more than exact_below references), stretched to
+  // the limit on every axis, with triangles at both ends.
+  Mesh wide = test::random_soup(2000, 7);
+  const Bounds3 b = wide.bounds();
+  for (Vec3& p : wide.positions) p = (p - b.center()) / (0.5f * b.extent()) * kMaxCoordinate;
+  for (Vec3& p : wide.positions) p = glm::clamp(p, Vec3(-kMaxCoordinate), Vec3(kMaxCoordinate));
+  validate_mesh(wide);
+  REQUIRE(wide.degenerate_count < wide.triangle_count());
+  const KdTree tree = build_kdtree(wide);
+  CHECK(std::isfinite(tree.stats.sah_cost));
+  CHECK(tree.bounds.max.x == kMaxCoordinate);
+  CHECK(tree.bounds.min.x == -kMaxCoordinate);
+  CHECK(tree.stats.nodes > 1);  // binned splits happened, and none wrote out of bounds
+  CHECK(check_tree(wide, tree).missing == 0);
+
+  Mesh huge = wide;
+  huge.positions[huge.triangles[0][0]] = Vec3(2e38f, -2e38f, 2e38f);
+  CHECK_THROWS_WITH(build_kdtree(huge), Catch::Contains("beyond ±1e18") && Catch::Contains("triangle 0"));
+  std::vector<Sphere3> spheres = {{Vec3(0.0f), 1.0f}, {Vec3(-2e38f, 0.0f, 0.0f), 1.0f}};
+  CHECK_THROWS_WITH(build_kdtree(wide, spheres), Catch::Contains("sphere 1") && Catch::Contains("beyond ±1e18"));
+  // A loaded mesh never gets that far: validate_mesh names the vertex.
+  CHECK_THROWS_WITH(validate_mesh(huge), Catch::Contains("vertex " + std::to_string(huge.triangles[0][0])) &&
+                                             Catch::Contains("beyond ±1e18"));
+}

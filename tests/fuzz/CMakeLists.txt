@@ -1,0 +1,16 @@
+# The libFuzzer targets (README.md here): one per input path zrak parses. Built only with
+# -DZRAK_FUZZ=ON (instrument.cmake sets the sanitizers for every library).
+set(ZRAK_FUZZ_TARGETS scene_json aff ply obj_convention ms3d gltf image rays)
+foreach(t ${ZRAK_FUZZ_TARGETS})
+  add_executable(fuzz_${t} fuzz_${t}.cpp)
+  target_include_directories(fuzz_${t} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
+endforeach()
+target_link_libraries(fuzz_scene_json PRIVATE zrak_scene)
+target_link_libraries(fuzz_aff PRIVATE zrak_animated)
+target_link_libraries(fuzz_ply PRIVATE zrak_scene)
+target_link_libraries(fuzz_obj_convention PRIVATE zrak_scene)
+target_link_libraries(fuzz_ms3d PRIVATE zrak_anim)
+target_link_libraries(fuzz_gltf PRIVATE zrak_anim)
+target_link_libraries(fuzz_image PRIVATE zrak_scene)
+target_link_libraries(fuzz_rays PRIVATE zrak_ray_file)
