@@ -13,6 +13,7 @@
 #include "shared/zrak_shared.h"
 
 #include "lib/math.cl"
+#include "lib/accumulate.cl"
 #include "lib/intersect_triangle.cl"
 #include "lib/intersect_sphere.cl"
 #include "lib/kdtree_traverse.cl"
@@ -21,7 +22,6 @@
 #include "lib/texture.cl"
 #include "lib/material.cl"
 #include "lib/rng.cl"
-#include "lib/accumulate.cl"
 
 #include "stages/reorder_rays.cl"
 #include "stages/intersect_closest.cl"
@@ -39,3 +39,4 @@
 #include "tests/probe_layout.cl"
 #include "tests/sample_textures.cl"
 #include "tests/evaluate_materials.cl"
+#include "tests/add_sums.cl"

@@ -2,7 +2,8 @@
 # Installs the Debian 12 packages zrak needs, only those that are missing.
 # As root it runs apt-get itself (apt-get update first: a fresh machine's lists are empty);
 # otherwise it prints the one command to run and fails.
-# is needed only because OpenImageIO's CMake package refers to its binaries.
+# is needed only because OpenImageIO's CMake package refers to its binaries. oclgrind: the
+# strict simulated OpenCL device the tests run every kernel on (tests/cli/oclgrind_test.sh).
 set -euo pipefail
 
 packages=(
@@ -12,6 +13,7 @@ packages=(
   catch2 libcli11-dev libembree-dev
   libglfw3-dev libimgui-dev
   xvfb xauth libgl1-mesa-dri libglx-mesa0 openimageio-tools fonts-dejavu-core
+  oclgrind
 )
 # `install-deps.sh fuzz` (make fuzz): also clang-15, whose libclang-common-15-dev has libFuzzer.
 if [ "${1:-}" = "fuzz" ]; then

@@ -9,6 +9,7 @@
 #include "host/cl/kernel_source.h"
 #include "host/cl/program.h"
 #include "host/core/check.h"
+#include "kernels/shared/zrak_shared.h"
 
 namespace zrak {
 namespace {
@@ -67,6 +68,71 @@ std::string DeviceInfo::summary() const {
          version + ")";
 }
 
+bool DeviceInfo::has_extension(const std::string& ext) const {
+  std::istringstream words(extensions);
+  std::string w;
+  while (words >> w)
+    if (w == ext) return true;
+  return false;
+}
+
+bool DeviceInfo::use_int64_atomics() const {
+  const char* off = std::getenv("ZRAK_NO_INT64_ATOMICS");
+  if (off != nullptr && *off != '\0' && std::string(off) != "0") return false;
+  return has_extension("cl_khr_int64_base_atomics");
+}
+
+bool DeviceInfo::is_simulator() const { return lower(platform_name).find("oclgrind") != std::string::npos; }
+
+namespace {
+
+// "OpenCL C 1.2 PoCL" → 102; 0 when it does not say.
+int c_version_number(const std::string& c_version) {
+  const std::string prefix = "OpenCL C ";
+  int major = 0, minor = 0;
+  if (c_version.compare(0, prefix.size(), prefix) != 0 ||
+      std::sscanf(c_version.c_str() + prefix.size(), "%d.%d", &major, &minor) != 2)
+    return 0;
+  return major * 100 + minor;
+}
+
+// The most argument bytes a kernel of zrak's takes: shade_surface's 21 buffers, a local
+// buffer and two counts beside the frame, with room for one more buffer.
+constexpr size_t kKernelArgumentBytes = 24 * sizeof(cl_ulong) + sizeof(DevFrame);
+// shade_surface's queue-slot scan on the GPU path: two counts per work item, twice, and the
+// group's two bases.
+constexpr uint64_t kLocalMemoryBytes = (2 * kMaxWorkGroupItems + 1) * 2 * sizeof(cl_uint);
+
+}  // namespace
+
+std::vector<std::string> missing_capabilities(const DeviceInfo& d) {
+  std::vector<std::string> lacks;
+  if (!d.available) lacks.push_back("to be available (CL_DEVICE_AVAILABLE is false)");
+  if (!d.compiler_available) lacks.push_back("an OpenCL C compiler (zrak builds its kernels from source)");
+  if (const int v = c_version_number(d.c_version); v < 102)
+    lacks.push_back("OpenCL C 1.2 (it has " + (d.c_version.empty() ? std::string("none") : d.c_version) + ")");
+  // The traversal relies on IEEE infinities and NaNs for axis-parallel rays, and on
+  // round-to-nearest to compute what the host reference computes.
+  if (!(d.fp_config & CL_FP_INF_NAN)) lacks.push_back("IEEE infinities and NaNs in float arithmetic");
+  if (!(d.fp_config & CL_FP_ROUND_TO_NEAREST)) lacks.push_back("round-to-nearest float arithmetic");
+  if (d.max_parameter_bytes < kKernelArgumentBytes)
+    lacks.push_back(std::to_string(kKernelArgumentBytes) + " bytes of kernel arguments (it takes " +
+                    std::to_string(d.max_parameter_bytes) + ")");
+  if (d.local_mem_bytes < kLocalMemoryBytes)
+    lacks.push_back(std::to_string(kLocalMemoryBytes) + " bytes of local memory (it has " +
+                    std::to_string(d.local_mem_bytes) + ")");
+  if (d.max_work_group_size < 1) lacks.push_back("work-groups of at least one item");
+  return lacks;
+}
+
+void require_capabilities(const DeviceInfo& d) {
+  const std::vector<std::string> lacks = missing_capabilities(d);
+  if (lacks.empty()) return;
+  std::string message = "device " + d.summary() + " cannot run zrak's kernels: it lacks ";
+  for (size_t i = 0; i < lacks.size(); ++i) message += (i > 0 ? "; " : "") + lacks[i];
+  throw Error(message);
+}
+
 std::vector<DeviceInfo> list_devices() {
   cl_uint num_platforms = 0;
   const cl_int err = clGetPlatformIDs(0, nullptr, &num_platforms);
@@ -100,8 +166,14 @@ std::vector<DeviceInfo> list_devices() {
       d.global_mem_bytes = device_value<cl_ulong>(id, CL_DEVICE_GLOBAL_MEM_SIZE);
       d.max_alloc_bytes = device_value<cl_ulong>(id, CL_DEVICE_MAX_MEM_ALLOC_SIZE);
       d.max_work_group_size = device_value<size_t>(id, CL_DEVICE_MAX_WORK_GROUP_SIZE);
-      d.correctly_rounded_divide =
-          (device_value<cl_device_fp_config>(id, CL_DEVICE_SINGLE_FP_CONFIG) & CL_FP_CORRECTLY_ROUNDED_DIVIDE_SQRT) != 0;
+      d.fp_config = device_value<cl_device_fp_config>(id, CL_DEVICE_SINGLE_FP_CONFIG);
+      d.correctly_rounded_divide = (d.fp_config & CL_FP_CORRECTLY_ROUNDED_DIVIDE_SQRT) != 0;
+      d.extensions = device_string(id, CL_DEVICE_EXTENSIONS);
+      d.available = device_value<cl_bool>(id, CL_DEVICE_AVAILABLE) != CL_FALSE;
+      d.compiler_available = device_value<cl_bool>(id, CL_DEVICE_COMPILER_AVAILABLE) != CL_FALSE;
+      d.local_mem_bytes = device_value<cl_ulong>(id, CL_DEVICE_LOCAL_MEM_SIZE);
+      d.max_parameter_bytes = device_value<size_t>(id, CL_DEVICE_MAX_PARAMETER_SIZE);
+      d.little_endian = device_value<cl_bool>(id, CL_DEVICE_ENDIAN_LITTLE) != CL_FALSE;
       out.push_back(d);
     }
   }
@@ -122,8 +194,12 @@ DeviceInfo select_device(const std::string& spec_arg) {
     }
   }
   if (spec.empty()) {
+    // A GPU, else the first device; a simulator (Oclgrind, if registered with the loader)
+    // calls itself a GPU but runs ~10⁵ times slower: only when asked for, or alone.
     for (const DeviceInfo& d : devices)
-      if (d.type & CL_DEVICE_TYPE_GPU) return d;
+      if ((d.type & CL_DEVICE_TYPE_GPU) && !d.is_simulator()) return d;
+    for (const DeviceInfo& d : devices)
+      if (!d.is_simulator()) return d;
     return devices.front();
   }
   const bool numeric = std::all_of(spec.begin(), spec.end(), [](unsigned char c) { return std::isdigit(c); });
@@ -162,6 +238,7 @@ void apply_memory_limit(DeviceInfo& d) {
 }  // namespace
 
 ClContext::ClContext(const DeviceInfo& device) : device_(device) {
+  require_capabilities(device_);
   apply_memory_limit(device_);
   cl_int err = CL_SUCCESS;
   const cl_context_properties props[] = {CL_CONTEXT_PLATFORM,
@@ -190,14 +267,16 @@ int ClContext::default_packet_width() const {
     if (v == "1" || v == "8" || v == "16") return std::stoi(v);
     throw Error("ZRAK_PACKET_WIDTH='" + v + "': expected 1, 8 or 16");
   }
-  return (device_.type & CL_DEVICE_TYPE_CPU) ? 16 : 1;
+  return (device_.type & CL_DEVICE_TYPE_CPU) && !(device_.type & CL_DEVICE_TYPE_GPU) ? 16 : 1;
 }
 
-Program& ClContext::program(int packet_width) {
+Program& ClContext::program(int packet_width, int kd_stack) {
   if (packet_width == 0) packet_width = default_packet_width();
   ZK_ASSERT(packet_width == 1 || packet_width == 8 || packet_width == 16, "packet width must be 1, 8 or 16");
-  std::unique_ptr<Program>& p = programs_[packet_width];
-  if (!p) p = std::make_unique<Program>(*this, kernel_program_source(), kernel_build_options(device_, packet_width));
+  ZK_ASSERT(kd_stack >= 0 && kd_stack <= ZK_KD_MAX_DEPTH + 1, "kd-tree stack size");
+  std::unique_ptr<Program>& p = programs_[{packet_width, kd_stack}];
+  if (!p)
+    p = std::make_unique<Program>(*this, kernel_program_source(), kernel_build_options(device_, packet_width, kd_stack));
   return *p;
 }
 

@@ -14,6 +14,9 @@
 
 namespace zrak {
 
+// Work items per work-group zrak launches at most (shade_surface's local scan is sized for it).
+constexpr size_t kMaxWorkGroupItems = 256;
+
 struct DeviceInfo {
   int index = -1;  // position in list_devices(), over all platforms
   cl_platform_id platform = nullptr;
@@ -26,16 +29,37 @@ struct DeviceInfo {
   uint64_t max_alloc_bytes = 0;
   size_t max_work_group_size = 0;
   bool correctly_rounded_divide = false;  // CL_FP_CORRECTLY_ROUNDED_DIVIDE_SQRT for float
+  // What zrak's kernels need of a device (docs/architecture.md, "Any OpenCL device"):
+  std::string extensions;                 // CL_DEVICE_EXTENSIONS, space-separated
+  bool available = false, compiler_available = false;
+  cl_device_fp_config fp_config = 0;      // CL_DEVICE_SINGLE_FP_CONFIG
+  uint64_t local_mem_bytes = 0;
+  size_t max_parameter_bytes = 0;         // kernel arguments, all together
+  bool little_endian = false;
 
   std::string type_name() const;  // "CPU", "GPU", "accelerator"
   std::string summary() const;    // "0: NVIDIA H100 (NVIDIA CUDA, OpenCL 3.0 CUDA)"
+  bool has_extension(const std::string& name) const;
+  // The pixel sums' 64-bit atomics (cl_khr_int64_base_atomics), unless ZRAK_NO_INT64_ATOMICS=1
+  // asks for the 32-bit pair path that devices without them take (kernels/lib/accumulate.cl).
+  bool use_int64_atomics() const;
+  // Oclgrind, the simulated device the tests check kernels on: never chosen by default.
+  bool is_simulator() const;
 };
+
+// What `device` lacks of what zrak's kernels need, one phrase each ("OpenCL C 1.2 (it has
+// OpenCL C 1.1)"); empty when it can run them. 64-bit atomics are not among them: a device
+// without them takes another path to the same image.
+std::vector<std::string> missing_capabilities(const DeviceInfo& device);
+// Throws zrak::Error naming the device and everything it lacks, before any kernel is built.
+void require_capabilities(const DeviceInfo& device);
 
 // Every device of every platform. Throws zrak::Error naming what was found (nothing) and
 // how to install PoCL when there is no platform.
 std::vector<DeviceInfo> list_devices();
 
-// `spec` is "" (then ZRAK_DEVICE, then the first GPU, else the first device), an index
+// `spec` is "" (then ZRAK_DEVICE, then the first GPU, else the first device; a simulator
+// only when there is nothing else), an index
 // into list_devices(), or a case-insensitive substring of "platform device" names.
 // Throws zrak::Error listing the devices found when nothing matches.
 DeviceInfo select_device(const std::string& spec);
@@ -55,18 +79,20 @@ class ClContext {
   void finish() const;
 
   // Rays per work item in the traversal kernels: 16 (a SIMD packet) on CPU devices, 1 on
-  // GPUs and others; ZRAK_PACKET_WIDTH=1|8|16 overrides.
+  // GPUs and others (a device calling itself both, as Oclgrind does, is a GPU);
+  // ZRAK_PACKET_WIDTH=1|8|16 overrides.
   int default_packet_width() const;
 
-  // zrak's kernel program (kernels/zrak.cl) for a packet width (0: the default), built on
-  // first use, from the cache if it can.
-  Program& program(int packet_width = 0);
+  // zrak's kernel program (kernels/zrak.cl) for a packet width (0: the default) and a kd-tree
+  // traversal stack of kd_stack entries (0: ZK_KD_MAX_DEPTH + 1, enough for any tree), built
+  // on first use, from the cache if it can.
+  Program& program(int packet_width = 0, int kd_stack = 0);
 
  private:
   DeviceInfo device_;
   ClHandle<cl_context> context_;
   ClHandle<cl_command_queue> queue_;
-  std::map<int, std::unique_ptr<Program>> programs_;  // by packet width
+  std::map<std::pair<int, int>, std::unique_ptr<Program>> programs_;  // by packet width, stack
 };
 
 }  // namespace zrak

@@ -20,7 +20,8 @@ std::string kernel_program_source();
 
 struct DeviceInfo;
 
-// The options of zrak's program on `device` for a traversal packet width (1, 8 or 16).
-std::string kernel_build_options(const DeviceInfo& device, int packet_width);
+// The options of zrak's program on `device` for a traversal packet width (1, 8 or 16) and a
+// kd-tree stack of kd_stack entries (0: the default, ZK_KD_MAX_DEPTH + 1).
+std::string kernel_build_options(const DeviceInfo& device, int packet_width, int kd_stack = 0);
 
 }  // namespace zrak

@@ -1,5 +1,6 @@
 #include "host/cl/program.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -84,12 +85,15 @@ std::string kernel_program_source() {
   return embedded_kernel_source();
 }
 
-std::string kernel_build_options(const DeviceInfo& device, int packet_width) {
+std::string kernel_build_options(const DeviceInfo& device, int packet_width, int kd_stack) {
   // No fast-math: traversal relies on IEEE infinities and NaNs for axis-parallel rays.
   std::string options = "-cl-std=CL1.2 -DZK_PACKET_WIDTH=" + std::to_string(packet_width);
+  if (kd_stack > 0) options += " -DZK_KD_STACK=" + std::to_string(kd_stack);
   // OpenCL lets float division be off by 2.5 ulp; where the device can divide exactly, ask
   // for it, so that it computes what the host reference computes.
   if (device.correctly_rounded_divide) options += " -cl-fp32-correctly-rounded-divide-sqrt";
+  // The pixel sums' atomics: 64-bit where the device has them, else 32-bit pairs.
+  options += device.use_int64_atomics() ? " -DZK_INT64_ATOMICS=1" : " -DZK_INT64_ATOMICS=0";
   return options;
 }
 
@@ -104,7 +108,9 @@ std::string program_cache_dir() {
 }
 
 Program::Program(const ClContext& cl, const std::string& source, const std::string& options) {
-  const std::string dir = program_cache_dir();
+  // Not for a simulator: Oclgrind builds with options of its own (OCLGRIND_BUILD_OPTIONS)
+  // that the key cannot see, and reading its programs back saves nothing.
+  const std::string dir = cl.device().is_simulator() ? std::string() : program_cache_dir();
   if (!dir.empty()) {
     const DeviceInfo& d = cl.device();
     Key key;
@@ -195,6 +201,28 @@ Kernel::Kernel(const Program& program, const char* name) : name_(name) {
   cl_int err = CL_SUCCESS;
   kernel_.reset(clCreateKernel(program.get(), name, &err));
   if (err != CL_SUCCESS) throw ClError(err, std::string("clCreateKernel(\"") + name + "\")");
+}
+
+size_t Kernel::local_size(const ClContext& cl, size_t cpu) const {
+  if (const char* env = std::getenv("ZRAK_LOCAL_SIZE"); env != nullptr && *env != '\0') {
+    char* end = nullptr;
+    const unsigned long n = std::strtoul(env, &end, 10);
+    if (*end != '\0' || n < 1 || n > kMaxWorkGroupItems)
+      throw Error(std::string("ZRAK_LOCAL_SIZE='") + env + "': expected work items per group, 1 to " +
+                  std::to_string(kMaxWorkGroupItems));
+    return n;
+  }
+  const DeviceInfo& d = cl.device();
+  size_t most = 0, multiple = 1;
+  ZK_CL_CHECK(clGetKernelWorkGroupInfo(kernel_.get(), d.device, CL_KERNEL_WORK_GROUP_SIZE, sizeof most, &most, nullptr));
+  ZK_CL_CHECK(clGetKernelWorkGroupInfo(kernel_.get(), d.device, CL_KERNEL_PREFERRED_WORK_GROUP_SIZE_MULTIPLE,
+                                       sizeof multiple, &multiple, nullptr));
+  most = std::min(most, kMaxWorkGroupItems);
+  if ((d.type & CL_DEVICE_TYPE_CPU) && !(d.type & CL_DEVICE_TYPE_GPU)) return std::max<size_t>(1, std::min(cpu, most));
+  multiple = std::max<size_t>(1, multiple);
+  size_t local = std::min<size_t>(most, std::max<size_t>(multiple, 128 / multiple * multiple));
+  if (local > multiple) local = local / multiple * multiple;
+  return std::max<size_t>(1, local);
 }
 
 void Kernel::set_raw(cl_uint index, size_t size, const void* value) {

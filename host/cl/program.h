@@ -53,9 +53,21 @@ class Program {
 // Where the cache lives for this process ("" when off).
 std::string program_cache_dir();
 
+// A __local buffer argument of `bytes` (each work-group gets its own).
+struct LocalMemory {
+  size_t bytes = 0;
+};
+
 class Kernel {
  public:
   Kernel(const Program& program, const char* name);
+
+  // Work items per work-group for this kernel on cl's device: `cpu` on CPU devices (what PoCL
+  // runs best, measured), else from the device's own answers for this kernel (its largest
+  // work-group and preferred multiple: 128 items, a few warps or wavefronts, where it allows),
+  // at most kMaxWorkGroupItems. ZRAK_LOCAL_SIZE=N sets it for every kernel (tests: the GPU
+  // path's work-group scan at any group size).
+  size_t local_size(const ClContext& cl, size_t cpu) const;
 
   template <typename... Args>
   void set_args(const Args&... args) {
@@ -71,6 +83,7 @@ class Kernel {
   const std::string& name() const { return name_; }
 
  private:
+  void set_arg(cl_uint index, const LocalMemory& local) { set_raw(index, local.bytes, nullptr); }
   template <typename T>
   void set_arg(cl_uint index, const ClBuffer<T>& buffer) {
     const cl_mem mem = buffer.mem();

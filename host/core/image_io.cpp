@@ -1,6 +1,7 @@
 #include "host/core/image_io.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <cctype>
 #include <cmath>
 #include <cstdint>
@@ -31,7 +32,7 @@ std::string lower(std::string s) {
 }
 
 // Formats that hold linear float; everything else gets display-ready 8-bit sRGB.
-bool is_float_format(const std::string& ext) { return ext == ".exr" || ext == ".hdr"; }
+bool is_float_format(const std::string& ext) { return ext == ".exr" || ext == ".hdr" || ext == ".pfm"; }
 
 // The exact piecewise sRGB curve (IEC 61966-2-1), not a 2.2 power: an 8-bit round trip must
 // return the value written to within one step.
@@ -108,6 +109,28 @@ std::string write_png(const std::string& path, int width, int height, const std:
   return why;
 }
 
+// PFM (Portable Float Map), zrak's own writer: float RGB as it is, readable with a few lines
+// of any language (the tests compare devices' images in it) and written without OpenImageIO
+// (tools/gpu-check.sh's bundle leaves OpenImageIO out). "PF", the size, the scale (its sign the
+// byte order: -1 little-endian, 1 big-endian), then the host's floats, rows bottom to top.
+std::string write_pfm(const std::string& path, int width, int height, const std::vector<float>& rgb) {
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (f == nullptr) return std::strerror(errno);
+  const uint32_t one = 1;
+  const bool little = *reinterpret_cast<const unsigned char*>(&one) == 1;
+  const std::string header =
+      "PF\n" + std::to_string(width) + " " + std::to_string(height) + (little ? "\n-1\n" : "\n1\n");
+  bool ok = std::fwrite(header.data(), 1, header.size(), f) == header.size();
+  const size_t row = 3 * static_cast<size_t>(width);
+  for (int y = height - 1; ok && y >= 0; --y) {
+    static_assert(sizeof(float) == 4, "PFM floats are 4 bytes");
+    ok = std::fwrite(rgb.data() + row * static_cast<size_t>(y), sizeof(float), row, f) == row;
+  }
+  const int err = ok ? 0 : errno;
+  if (std::fclose(f) != 0 && ok) return std::strerror(errno);
+  return ok ? "" : (err != 0 ? std::strerror(err) : "short write");
+}
+
 bool is_png(const void* data, size_t size) {
   static const unsigned char signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
   return size >= 8 && std::memcmp(data, signature, 8) == 0;
@@ -160,8 +183,10 @@ std::vector<float> read_png(const std::string& name, const std::vector<char>& by
   } else {
     std::vector<uint8_t> px(w * h * 4);
     if (!png_image_finish_read(&image, nullptr, px.data(), 0, nullptr)) throw failed("cannot read image: ");
+    float table[256];  // the same floats as srgb_to_linear per value, without a pow each
+    for (int k = 0; k < 256; ++k) table[k] = srgb_to_linear(static_cast<float>(k) / 255.0f);
     for (size_t i = 0; i < w * h; ++i)
-      for (int c = 0; c < 3; ++c) rgb[i * 3 + c] = srgb_to_linear(px[i * 4 + c] / 255.0f);
+      for (int c = 0; c < 3; ++c) rgb[i * 3 + c] = table[px[i * 4 + c]];
   }
   png_image_free(&image);
   width = static_cast<int>(w);
@@ -210,6 +235,8 @@ void write_image(const std::string& path, int width, int height, const std::vect
     std::string why;
     if (ext == ".png") {
       why = write_png(tmp, width, height, srgb);
+    } else if (ext == ".pfm") {
+      why = write_pfm(tmp, width, height, rgb);
     } else {
       const OiioModule& m = oiio();
       char message[kMessageSize] = "";
@@ -250,13 +277,25 @@ std::vector<float> to_linear_rgb(const ZrakOiioImage& image, int& width, int& he
   // Integer pixels (8/16-bit PNG, JPEG, …) are sRGB-encoded unless the file says it is linear;
   // float formats (EXR, HDR) are linear already.
   const bool decode = !image.is_float && !image.is_linear;
+  // 8-bit values (k / 255, as the module hands them over) decode through a table: the same
+  // floats as srgb_to_linear, without a pow per value (a 33 380 × 1000 JPEG took 14 s).
+  static const std::vector<float> table = [] {
+    std::vector<float> t(256);
+    for (int k = 0; k < 256; ++k) t[k] = srgb_to_linear(static_cast<float>(k) / 255.0f);
+    return t;
+  }();
+  const auto linear = [&](float v) {
+    const float k = std::nearbyint(v * 255.0f);
+    if (k >= 0.0f && k <= 255.0f && static_cast<float>(k) / 255.0f == v) return table[static_cast<int>(k)];
+    return srgb_to_linear(v);
+  };
   // Grey (with or without alpha) becomes R = G = B; alpha and extra channels are dropped.
   const size_t n = size_t(image.width) * size_t(image.height);
   std::vector<float> rgb(n * 3);
   for (size_t i = 0; i < n; ++i)
     for (int c = 0; c < 3; ++c) {
       const float v = image.pixels[i * nc + (nc >= 3 ? c : 0)];
-      rgb[i * 3 + c] = decode ? srgb_to_linear(v) : v;
+      rgb[i * 3 + c] = decode ? linear(v) : v;
     }
   width = image.width;
   height = image.height;

@@ -10,7 +10,7 @@
 namespace zrak {
 
 // Writes linear float RGB (3 floats per pixel, rows top to bottom): 8-bit sRGB for PNG/JPEG/
-// TGA/PPM, float for EXR/HDR. Written under a temporary name beside `path` and renamed, so an
+// TGA/PPM, float for EXR/HDR/PFM (PNG and PFM by zrak itself, the rest by OpenImageIO). Written under a temporary name beside `path` and renamed, so an
 // existing file is replaced only by a complete new image. Throws zrak::Error naming the file.
 void write_image(const std::string& path, int width, int height, const std::vector<float>& rgb);
 

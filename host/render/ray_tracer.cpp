@@ -1,11 +1,13 @@
 #include "host/render/ray_tracer.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <string>
 #include <limits>
 
 #include "host/device/flatten.h"
+#include "host/core/check.h"
 #include "host/core/timing.h"
 
 namespace zrak {
@@ -21,6 +23,16 @@ SubSceneAccel one_sub_scene(const std::vector<DevPrimitive>& primitives, const K
   return a;
 }
 
+// The GPU path's traversal stack: the deepest tree's depth + 1 entries, rounded up to 8; 0 (any
+// tree) on the CPU paths, whose packets keep their stack in cache anyway.
+int kd_stack_for(const std::vector<SubSceneAccel>& sub_scenes, int packet_width) {
+  if (packet_width != 1) return 0;
+  int depth = 0;
+  for (const SubSceneAccel& s : sub_scenes) depth = std::max(depth, s.tree.stats.depth);
+  ZK_ASSERT(depth <= ZK_KD_MAX_DEPTH, "kd-tree deeper than the device traversal stack");
+  return std::min(ZK_KD_MAX_DEPTH + 1, (depth + 1 + 7) / 8 * 8);
+}
+
 }  // namespace
 
 RayTracer::RayTracer(ClContext& cl, const Mesh& mesh, const KdTree& tree, int packet_width)
@@ -34,11 +46,13 @@ RayTracer::RayTracer(ClContext& cl, const std::vector<DevPrimitive>& primitives,
 RayTracer::RayTracer(ClContext& cl, const std::vector<SubSceneAccel>& sub_scenes, int packet_width)
     : cl_(cl),
       packet_width_(packet_width > 0 ? packet_width : cl.default_packet_width()),
-      closest_kernel_(cl.program(packet_width_), "intersect_closest"),
-      any_kernel_(cl.program(packet_width_), "intersect_any"),
-      keys_kernel_(cl.program(packet_width_), "ray_keys"),
-      offsets_kernel_(cl.program(packet_width_), "key_offsets"),
-      scatter_kernel_(cl.program(packet_width_), "scatter_order"),
+      kd_stack_(kd_stack_for(sub_scenes, packet_width_)),
+      program_(cl.program(packet_width_, kd_stack_)),
+      closest_kernel_(program_, "intersect_closest"),
+      any_kernel_(program_, "intersect_any"),
+      keys_kernel_(program_, "ray_keys"),
+      offsets_kernel_(program_, "key_offsets"),
+      scatter_kernel_(program_, "scatter_order"),
       sub_scenes_(layout_sub_scenes(sub_scenes)) {
   lane_stats_.upload(cl_, std::vector<cl_ulong>(4, 0));
   order_.reserve(cl_, 1);  // bound even when a batch is traced as given
@@ -121,9 +135,9 @@ zk_u32 RayTracer::enqueue_sort(const ClBuffer<DevRay>& rays, zk_u32 count, Order
 }
 
 void RayTracer::launch(const Kernel& kernel, zk_u32 count, cl_event* done) const {
-  // One work item per packet; small work groups keep both kinds of device busy (a CPU
-  // driver spreads groups over its cores, a GPU needs many warps).
-  kernel.run(cl_, (count + packet_width_ - 1) / packet_width_, packet_width_ > 1 ? 8 : 64, done);
+  // One work item per packet; small work groups on a CPU (its driver spreads groups over its
+  // cores), the device's own preference elsewhere (Kernel::local_size).
+  kernel.run(cl_, (count + packet_width_ - 1) / packet_width_, kernel.local_size(cl_, packet_width_ > 1 ? 8 : 64), done);
 }
 
 void RayTracer::enqueue_closest(const ClBuffer<DevRay>& rays, zk_u32 count, ClBuffer<DevHit>& hits, cl_event* done,

@@ -49,6 +49,11 @@ class RayTracer {
   // constructors above make one sub-scene under one identity instance.)
   RayTracer(ClContext& cl, const std::vector<SubSceneAccel>& sub_scenes, int packet_width = 0);
   int packet_width() const { return packet_width_; }
+  // The program its kernels come from (the renderer takes its own from it too): at packet
+  // width 1 (the GPU path) built for a kd-tree stack of the deepest sub-scene's depth + 1,
+  // rounded up to 8 (few programs to build), elsewhere for any tree.
+  Program& program() const { return program_; }
+  int kd_stack() const { return kd_stack_; }
 
   // Rebuilds the top level over the instances and uploads it with the instance records.
   struct UpdateTimes {
@@ -97,6 +102,8 @@ class RayTracer {
  private:
   ClContext& cl_;
   int packet_width_;
+  int kd_stack_;
+  Program& program_;
   Kernel closest_kernel_;
   Kernel any_kernel_;
   Kernel keys_kernel_, offsets_kernel_, scatter_kernel_;  // the ray sort

@@ -88,10 +88,14 @@ Renderer::Renderer(ClContext& cl, const Scene& scene, int packet_width) try
                       return accels;
                     }),
               packet_width),
-      generate_(cl.program(), "generate_camera_rays"),
-      shade_(cl.program(), "shade_surface"),
-      accumulate_(cl.program(), "accumulate"),
-      resolve_(cl.program(), "resolve") {
+      // The tracer's program: shade_surface's queue slots follow its packet width (per ray on
+      // the CPU path, per work-group on the GPU path), and one program is built, not two.
+      generate_(tracer_.program(), "generate_camera_rays"),
+      shade_(tracer_.program(), "shade_surface"),
+      accumulate_(tracer_.program(), "accumulate"),
+      resolve_(tracer_.program(), "resolve"),
+      clear_sums_(tracer_.program(), "clear_sums"),
+      shade_local_(shade_.local_size(cl, 64)) {
   const DevShading shading = flatten_shading(geometry_);
   positions_.upload(cl_, shading.positions);
   normals_.upload(cl_, shading.normals);
@@ -154,8 +158,8 @@ void Renderer::trace_depth(FrameWork& work, zk_u32 depth, zk_u32 count) {
                                      nullptr));
     shade_.set_args(first, end, queue.rays, queue.hits, queue.paths, work.frame, positions_, normals_, uvs_, triangles_,
                     spheres_, prim_material_, tracer_.instance_buffer(), materials_, textures_, texels_, lights_, shadow_rays_, shadow_info_,
-                    sums_, next.rays, next.paths, counters_);
-    shade_.run(cl_, end - first, 64, work.timed(Stage::kShadeSurface));
+                    sums_, next.rays, next.paths, counters_, LocalMemory{(2 * shade_local_ + 1) * sizeof(cl_uint2)});
+    shade_.run(cl_, end - first, shade_local_, work.timed(Stage::kShadeSurface));
     ++work.stats.shade_chunks;
     DevQueueCounters counts{};
     ZK_CL_CHECK(
@@ -303,9 +307,8 @@ std::vector<float> Renderer::draw(const RenderSettings& settings, bool clear_sum
   work.stats.queue_bytes = fixed_bytes + capacity * queue_bytes_per_ray;
   // Kept (progressive refinement) only for a frame of the same size: reserve then reallocates nothing.
   if (clear_sums) {
-    const int64_t zero64 = 0;
-    ZK_CL_CHECK(clEnqueueFillBuffer(cl_.queue(), sums_.mem(), &zero64, sizeof zero64, 0, 3 * pixels * sizeof(int64_t),
-                                    0, nullptr, nullptr));
+    clear_sums_.set_args(static_cast<zk_u32>(3 * pixels), sums_);
+    clear_sums_.run(cl_, 3 * pixels, 64);
   }
 
   const size_t total = pixels * spp;

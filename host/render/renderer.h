@@ -151,7 +151,8 @@ class Renderer {
   ClBuffer<int64_t> sums_;
   ClBuffer<zk_f4> image_;
 
-  Kernel generate_, shade_, accumulate_, resolve_;
+  Kernel generate_, shade_, accumulate_, resolve_, clear_sums_;
+  size_t shade_local_;  // shade_surface's work-group size (its local scan is sized for it)
   size_t memory_budget_ = 0;
   RayTracer::Order secondary_order_ = RayTracer::Order::kAsGiven;
 

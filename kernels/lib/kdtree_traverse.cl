@@ -1,8 +1,14 @@
 /* Front-to-back kd-tree traversal with a private stack (pbrt's algorithm; the host
- * reference is host/accel/kdtree_traverse.cpp). The stack has ZK_KD_MAX_DEPTH + 1 entries:
- * the builder never makes a deeper tree, and each level pushes at most one node.
+ * reference is host/accel/kdtree_traverse.cpp). The stack has ZK_KD_STACK entries: each level
+ * pushes at most one node, so a tree of depth D needs D + 1. By default ZK_KD_MAX_DEPTH + 1,
+ * enough for any tree the builder makes; the GPU path's program is built for the scene's
+ * deepest tree (RayTracer), since private memory is scarce there (docs/architecture.md,
+ * "The GPU path").
  * any_hit != 0 stops at the first hit in [tmin, tmax]. Rays have 0 <= tmin (the host checks):
  * a plane crossed at t < 0 lies behind the whole interval. */
+#ifndef ZK_KD_STACK
+#define ZK_KD_STACK (ZK_KD_MAX_DEPTH + 1)
+#endif
 
 /* Narrows [*tmin, *tmax] to one slab. A NaN (the origin on a face of an axis-parallel
  * ray) fails both comparisons and leaves the interval as it was, as on the host. */
@@ -40,8 +46,8 @@ inline int zk_intersect_primitive(__global const DevPrimitive* p, float3 org, fl
 inline void zk_kd_walk(__global const DevKdNode* nodes, __global const DevPrimitive* leaf_prims, uint root,
                        float tmin, float tmax, float3 org, float3 dir, float3 inv_dir, float ray_tmin, DevHit* hit,
                        int any_hit) {
-  uint stack_node[ZK_KD_MAX_DEPTH + 1];
-  float stack_tmin[ZK_KD_MAX_DEPTH + 1], stack_tmax[ZK_KD_MAX_DEPTH + 1];
+  uint stack_node[ZK_KD_STACK];
+  float stack_tmin[ZK_KD_STACK], stack_tmax[ZK_KD_STACK];
   int top = 0;
   uint index = root;
   for (;;) {

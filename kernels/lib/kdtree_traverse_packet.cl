@@ -133,16 +133,17 @@ inline zk_pi zk_intersect_sphere_packet(__global const DevPrimitive* s, const Zk
   return m;
 }
 
-/* Lanes of a packet still tracing, in `m` (a lane is -1 or 0). */
+/* Lanes of a packet still tracing, in `m` (a lane is -1 or 0). Lane by lane, not by halving
+ * the vector (m.lo + m.hi, …): Oclgrind 21.10's uninitialised-value check loses track of the
+ * lanes of the narrow .lo/.hi vectors and reports every branch on the count (a false report;
+ * PoCL compiles both forms into the same few instructions). */
 inline int zk_count_lanes(zk_pi m) {
+  const int s = m.s0 + m.s1 + m.s2 + m.s3 + m.s4 + m.s5 + m.s6 + m.s7
 #if ZK_PACKET_WIDTH == 16
-  const int8 s8 = m.lo + m.hi;
-#else
-  const int8 s8 = m;
+                + m.s8 + m.s9 + m.sa + m.sb + m.sc + m.sd + m.se + m.sf
 #endif
-  const int4 s4 = s8.lo + s8.hi;
-  const int2 s2 = s4.lo + s4.hi;
-  return -(s2.x + s2.y);
+      ;
+  return -s;
 }
 
 /* What a packet did, summed per work item (intersect_*.cl write them out when asked):
@@ -151,14 +152,15 @@ typedef struct ZkLaneStats {
   uint visits, lanes, alone;
 } ZkLaneStats;
 
-#pragma OPENCL EXTENSION cl_khr_int64_base_atomics : enable
-/* lane_stats[0..3] += packets, visits, active lanes at them, lanes finished alone (zrak bench). */
+/* lane_stats[0..3] += packets, visits, active lanes at them, lanes finished alone (zrak bench);
+ * 64-bit atomic adds or their 32-bit pairs (lib/accumulate.cl). */
 inline void zk_add_lane_stats(uint collect, __global ulong* lane_stats, const ZkLaneStats* s) {
   if (!collect) return;
-  atom_add(&lane_stats[0], 1ul);
-  atom_add(&lane_stats[1], (ulong)s->visits);
-  atom_add(&lane_stats[2], (ulong)s->lanes);
-  atom_add(&lane_stats[3], (ulong)s->alone);
+  __global long* c = (__global long*)lane_stats;
+  zk_atomic_add_64(&c[0], 1);
+  zk_atomic_add_64(&c[1], (long)s->visits);
+  zk_atomic_add_64(&c[2], (long)s->lanes);
+  zk_atomic_add_64(&c[3], (long)s->alone);
 }
 
 /* Below this many active lanes a packet's node is cheaper walked by each lane alone: a step
@@ -193,8 +195,8 @@ inline ZkPacketHit zk_kd_traverse_packet(__global const DevKdNode* nodes, __glob
   zk_pstore(p->dx, 0, ray_dx), zk_pstore(p->dy, 0, ray_dy), zk_pstore(p->dz, 0, ray_dz);
   zk_pstore(p->tmin, 0, ray_tmin);
 #endif
-  uint stack_node[ZK_KD_MAX_DEPTH + 1];
-  zk_pf stack_tmin[ZK_KD_MAX_DEPTH + 1], stack_tmax[ZK_KD_MAX_DEPTH + 1];
+  uint stack_node[ZK_KD_STACK];
+  zk_pf stack_tmin[ZK_KD_STACK], stack_tmax[ZK_KD_STACK];
   int top = 0;
   uint index = 0;
   zk_pi done = ~lanes; /* any hit: lanes that found an occluder (or have no ray) */

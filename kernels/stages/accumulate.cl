@@ -9,3 +9,12 @@ __kernel void accumulate(uint count, __global const DevShadowInfo* shadow_info, 
   const float4 c = shadow_info[i].contribution;
   zk_add_to_pixel(sums, as_uint(c.w), c.xyz);
 }
+
+/* clear_sums — zeroes n longs (a frame's pixel sums) before its first batch. A kernel, not
+ * clEnqueueFillBuffer: the same on every device, and Oclgrind 21.10's uninitialised-value
+ * check does not count a fill as writing the buffer (it then reported every pixel resolve
+ * wrote). */
+__kernel void clear_sums(uint n, __global long* sums) {
+  const uint i = get_global_id(0);
+  if (i < n) sums[i] = 0;
+}

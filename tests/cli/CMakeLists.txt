@@ -234,3 +234,36 @@ zrak_cli_failure("render --root: an OBJ's MTL file outside the root" "mtl_outsid
   ${ZRAK_BIN} render ${BAD}/rooted/mtl_outside.obj --root ${BAD}/rooted -o ${BAD}/x.png --size 8)
 zrak_cli_run("render without --root: the same OBJ reads its MTL" "zrak render: .*mtl_outside\\.obj"
   ${ZRAK_BIN} render ${BAD}/rooted/mtl_outside.obj -o ${BAD}/x.png --size 8)
+
+# Any OpenCL device (issue 12): every kernel on Oclgrind, the strict simulated device, at the
+# GPU path's packet width 1 and the CPU packets' 16; any report of Oclgrind's fails the test
+# (oclgrind_test.sh). Small on purpose: Oclgrind runs ~10⁵ times slower than PoCL.
+find_file(OCLGRIND_ICD liboclgrind-rt-icd.so PATHS /usr/lib/oclgrind /usr/lib/x86_64-linux-gnu/oclgrind
+  NO_DEFAULT_PATH)
+if(NOT OCLGRIND_ICD)
+  set(OCLGRIND_ICD /usr/lib/oclgrind/liboclgrind-rt-icd.so)  # the test then says it is missing
+endif()
+set(OCLGRIND_DIR ${CMAKE_CURRENT_BINARY_DIR}/oclgrind)
+function(zrak_oclgrind name width kind)
+  add_test(NAME "oclgrind: ${name}, width ${width}" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/oclgrind_test.sh
+    ${ZRAK_BIN} ${OCLGRIND_ICD} "${OCLGRIND_DIR}/${name}-${width}" ${width} ${kind} ${ARGN})
+  set_tests_properties("oclgrind: ${name}, width ${width}" PROPERTIES LABELS oclgrind
+    ENVIRONMENT "ZRAK_CACHE_DIR=${CMAKE_BINARY_DIR}/test-kernel-cache")
+endfunction()
+foreach(width 1 16)
+  # Point, rectangle, sphere and disk lights; mirror, glossy, glass with absorption; textured
+  # colour and reflection; a sub-scene placed twice, once with a material override.
+  zrak_oclgrind("every light and material" ${width} image
+    render ${PROJECT_SOURCE_DIR}/tests/data/oclgrind/features.json --size 8x8 -o @OUT@)
+  # A skinned character's frame (MS3D, its textures).
+  zrak_oclgrind("a character frame" ${width} image
+    render ${PROJECT_SOURCE_DIR}/scenes/characters/dwarf/dwarf1.ms3d --time 0.5 --size 6x6 -o @OUT@)
+  zrak_oclgrind("trace closest" ${width} hits
+    trace --mesh ${PROJECT_SOURCE_DIR}/tests/data/obj-edgecases/cube.obj --rays @RAYS@ --out @OUT@)
+  zrak_oclgrind("trace any" ${width} hits
+    trace --mesh ${PROJECT_SOURCE_DIR}/tests/data/obj-edgecases/cube.obj --rays @RAYS@ --out @OUT@ --any)
+endforeach()
+add_test(NAME "oclgrind: a planted uninitialised read fails the check" COMMAND bash
+  ${CMAKE_CURRENT_SOURCE_DIR}/oclgrind_planted_test.sh ${ZRAK_BIN} ${OCLGRIND_ICD} ${OCLGRIND_DIR}/planted)
+set_tests_properties("oclgrind: a planted uninitialised read fails the check" PROPERTIES LABELS oclgrind
+  ENVIRONMENT "ZRAK_CACHE_DIR=${CMAKE_BINARY_DIR}/test-kernel-cache")

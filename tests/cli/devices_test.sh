@@ -4,6 +4,7 @@
 #     0: NAME [CPU]
 #        vendor V, OpenCL …, driver D, OpenCL C …
 #        2 compute units, 21.5 GiB memory, max allocation 8.0 GiB
+#        zrak: can run here, pixel sums by 64-bit atomics   (or: cannot run here, it lacks …)
 #   default: 0 (…)
 # indices 0, 1, … in order, each under a platform line, at least one compute unit, memory
 # and a largest allocation no larger than it; the default is a listed index, and
@@ -19,7 +20,7 @@ summary=$(awk '
   /^platform: .+ \(.+\)$/ { platforms++; expect = "device"; next }
   /^  [0-9]+: / {
     if (platforms == 0) bad("a device before any platform line")
-    if (expect == "vendor" || expect == "memory") bad("a device before the last one was complete")
+    if (expect == "vendor" || expect == "memory" || expect == "zrak") bad("a device before the last one was complete")
     if (!match($0, /^  [0-9]+: .+ \[(CPU|GPU|accelerator|other)\]$/)) bad("not \"N: NAME [TYPE]\"")
     split($1, f, ":"); if (f[1] + 0 != devices) bad("index " f[1] ", expected " devices + 0)
     devices++; expect = "vendor"; next
@@ -36,6 +37,12 @@ summary=$(awk '
     if ($1 + 0 < 1) bad("no compute unit")
     if ($4 + 0 <= 0 || $9 + 0 <= 0) bad("no memory")
     if ($9 + 0 > $4 + 0) bad("largest allocation above the memory")
+    expect = "zrak"; next
+  }
+  /^     zrak: / {
+    if (expect != "zrak") bad("a zrak line out of place")
+    if (!match($0, /^     zrak: (can run here, pixel sums by .+|cannot run here, it lacks .+)$/))
+      bad("not \"zrak: can run here, …\" or \"zrak: cannot run here, it lacks …\"")
     expect = "device"; next
   }
   /^default: [0-9]+ / {

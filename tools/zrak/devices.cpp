@@ -20,6 +20,15 @@ int run_devices() {
                 d.c_version.c_str());
     std::printf("     %u compute units, %.1f GiB memory, max allocation %.1f GiB\n", d.compute_units,
                 static_cast<double>(d.global_mem_bytes) / (1 << 30), static_cast<double>(d.max_alloc_bytes) / (1 << 30));
+    const std::vector<std::string> lacks = missing_capabilities(d);
+    if (!lacks.empty()) {
+      std::string all;
+      for (const std::string& l : lacks) all += (all.empty() ? "" : "; ") + l;
+      std::printf("     zrak: cannot run here, it lacks %s\n", all.c_str());
+    } else {
+      std::printf("     zrak: can run here, pixel sums by %s\n",
+                  d.use_int64_atomics() ? "64-bit atomics" : "32-bit atomic pairs (no 64-bit atomics)");
+    }
   }
   const DeviceInfo chosen = select_device("");
   std::cout << "default: " << chosen.index << " (--device N|substring or ZRAK_DEVICE to choose)\n";
