@@ -31,7 +31,7 @@ std::string lower(std::string s) {
 }
 
 // Formats that hold linear float; everything else gets display-ready 8-bit sRGB.
-bool is_float_format(const std::string& ext) { return ext == ".exr" || ext == ".hdr"; }
+bool is_float_format(const std::string& ext) { return ext == ".exr" || ext == ".hdr" || ext == ".pfm"; }
 
 // The exact piecewise sRGB curve (IEC 61966-2-1), not a 2.2 power: an 8-bit round trip must
 // return the value written to within one step.
@@ -74,8 +74,9 @@ const OiioModule& oiio() {
       tried += "\n  " + std::string(dlerror());
     }
     if (!handle) {
-      failure = "image formats other than PNG need zrak's OpenImageIO module, which did not load:" + tried +
-                "\n  (rebuild zrak, or set ZRAK_OIIO_MODULE to libzrak_oiio.so)";
+      failure = "image formats other than PNG, PFM and binary PPM/PGM need zrak's OpenImageIO module, which did "
+                "not load:" +
+                tried + "\n  (rebuild zrak, or set ZRAK_OIIO_MODULE to libzrak_oiio.so)";
       return;
     }
     auto get = [&](auto& fn, const char* name) {
@@ -169,6 +170,144 @@ std::vector<float> read_png(const std::string& name, const std::vector<char>& by
   return rgb;
 }
 
+// PFM (Portable Float Map) in zrak's own code, so that an exact float image needs no
+// OpenImageIO: the GPU check (tools/gpu-check.sh) compares a GPU's render with PoCL's on a
+// machine that has none of zrak's packages. A header of three text lines — "PF" (RGB) or
+// "Pf" (grey), "W H", the scale, whose sign gives the byte order (negative: little-endian) —
+// then W × H pixels of 32-bit floats, rows bottom to top.
+bool host_is_little_endian() {
+  const uint32_t one = 1;
+  unsigned char first = 0;
+  std::memcpy(&first, &one, 1);
+  return first == 1;
+}
+
+void write_pfm(const std::string& path, int width, int height, const std::vector<float>& rgb) {
+  std::string bytes = "PF\n" + std::to_string(width) + " " + std::to_string(height) + "\n" +
+                      (host_is_little_endian() ? "-1.0\n" : "1.0\n");
+  const size_t header = bytes.size(), row = size_t(width) * 3;
+  bytes.resize(header + rgb.size() * sizeof(float));
+  for (int y = 0; y < height; ++y)
+    std::memcpy(&bytes[header + size_t(height - 1 - y) * row * sizeof(float)], &rgb[size_t(y) * row],
+                row * sizeof(float));
+  write_file_atomic(path, bytes.data(), bytes.size());
+}
+
+std::vector<float> read_pfm(const std::string& name, const std::vector<char>& bytes, int& width, int& height) {
+  const auto bad = [&](const std::string& why) { return InputError(name, "cannot read image: " + why); };
+  if (bytes.size() < 2 || bytes[0] != 'P' || (bytes[1] != 'F' && bytes[1] != 'f'))
+    throw bad("not a PFM file (it does not start with PF or Pf)");
+  const int channels = bytes[1] == 'F' ? 3 : 1;
+  // The three header fields, each after white space; the pixels start one byte after the last.
+  size_t at = 2;
+  const auto field = [&](const char* what) {
+    while (at < bytes.size() && std::isspace(static_cast<unsigned char>(bytes[at]))) ++at;
+    const size_t start = at;
+    while (at < bytes.size() && at - start < 32 && !std::isspace(static_cast<unsigned char>(bytes[at]))) ++at;
+    if (start == at || at == bytes.size()) throw bad(std::string("the PFM header ends before its ") + what);
+    return std::string(bytes.data() + start, at - start);
+  };
+  const std::string w_text = field("width"), h_text = field("height"), scale_text = field("scale");
+  ++at;  // the one white-space byte that ends the header
+  char* end = nullptr;
+  const long w = std::strtol(w_text.c_str(), &end, 10);
+  if (*end != '\0' || w < 1) throw bad("PFM width " + quote_excerpt(w_text) + " is not a positive whole number");
+  const long h = std::strtol(h_text.c_str(), &end, 10);
+  if (*end != '\0' || h < 1) throw bad("PFM height " + quote_excerpt(h_text) + " is not a positive whole number");
+  const double scale = std::strtod(scale_text.c_str(), &end);
+  if (*end != '\0' || !std::isfinite(scale) || scale == 0.0)
+    throw bad("PFM scale " + quote_excerpt(scale_text) + " is not a non-zero number");
+  if (w > long(kZrakOiioMaxSide) || h > long(kZrakOiioMaxSide) || size_t(w) * size_t(h) * 4 > kZrakOiioMaxValues)
+    throw InputError(name, "the image claims " + std::to_string(w) + "x" + std::to_string(h) +
+                               " pixels: more than zrak reads (sides up to " + std::to_string(kZrakOiioMaxSide) +
+                               ", at most " + std::to_string(kZrakOiioMaxValues) + " channel values)");
+  const size_t values = size_t(w) * size_t(h) * size_t(channels);
+  if (bytes.size() - std::min(at, bytes.size()) != values * sizeof(float))
+    throw bad("a " + std::to_string(w) + "x" + std::to_string(h) + " PFM has " + std::to_string(values * sizeof(float)) +
+              " bytes of pixels, this one " + std::to_string(bytes.size() - std::min(at, bytes.size())));
+  const bool swap = (scale < 0.0) != host_is_little_endian();
+  std::vector<float> rgb(size_t(w) * size_t(h) * 3);
+  for (size_t y = 0; y < size_t(h); ++y)
+    for (size_t x = 0; x < size_t(w); ++x)
+      for (int c = 0; c < 3; ++c) {
+        // Rows bottom to top in the file, top to bottom in memory.
+        const size_t i = ((size_t(h) - 1 - y) * size_t(w) + x) * size_t(channels) + size_t(channels == 3 ? c : 0);
+        unsigned char b[4];
+        std::memcpy(b, bytes.data() + at + i * sizeof(float), 4);
+        if (swap) std::swap(b[0], b[3]), std::swap(b[1], b[2]);
+        std::memcpy(&rgb[(y * size_t(w) + x) * 3 + size_t(c)], b, 4);
+      }
+  width = int(w);
+  height = int(h);
+  return rgb;
+}
+
+// Binary PGM and PPM (P5, P6) in zrak's own code too: BART's scenes have 60 PPM textures, and
+// the GPU check runs them without OpenImageIO. A header of "P5" or "P6", width, height and
+// the largest value (1 … 65535), separated by white space and '#' comments, one white-space
+// byte, then the samples (two bytes each, big-endian, when the largest value is above 255).
+// Samples are sRGB-encoded (OpenImageIO names PNM "Rec709", not linear): value × (1 / largest),
+// then the sRGB curve, which for 8-bit files gives OpenImageIO's values bit for bit (tested on
+// BART's 60). Grey becomes R = G = B.
+std::vector<float> read_pnm(const std::string& name, const std::vector<char>& bytes, int& width, int& height) {
+  const auto bad = [&](const std::string& why) { return InputError(name, "cannot read image: " + why); };
+  if (bytes.size() < 2 || bytes[0] != 'P' || (bytes[1] != '5' && bytes[1] != '6'))
+    throw bad("not a binary PGM or PPM file (it does not start with P5 or P6)");
+  const int channels = bytes[1] == '6' ? 3 : 1;
+  size_t at = 2;
+  const auto field = [&](const char* what) {
+    for (;;) {
+      while (at < bytes.size() && std::isspace(static_cast<unsigned char>(bytes[at]))) ++at;
+      if (at < bytes.size() && bytes[at] == '#') {
+        while (at < bytes.size() && bytes[at] != '\n' && bytes[at] != '\r') ++at;
+        continue;
+      }
+      break;
+    }
+    unsigned long value = 0;
+    const size_t start = at;
+    while (at < bytes.size() && bytes[at] >= '0' && bytes[at] <= '9' && at - start < 9)
+      value = value * 10 + static_cast<unsigned long>(bytes[at++] - '0');
+    if (start == at || at == bytes.size() || !std::isspace(static_cast<unsigned char>(bytes[at])))
+      throw bad(std::string("the header's ") + what + " is not a whole number followed by white space");
+    return value;
+  };
+  const unsigned long w = field("width"), h = field("height"), largest = field("largest value");
+  ++at;  // the one white-space byte that ends the header
+  if (w < 1 || h < 1) throw bad("an image of " + std::to_string(w) + "x" + std::to_string(h) + " pixels");
+  if (largest < 1 || largest > 65535) throw bad("largest value " + std::to_string(largest) + " is not in 1 … 65535");
+  if (w > size_t(kZrakOiioMaxSide) || h > size_t(kZrakOiioMaxSide) || size_t(w) * size_t(h) * 4 > kZrakOiioMaxValues)
+    throw InputError(name, "the image claims " + std::to_string(w) + "x" + std::to_string(h) +
+                               " pixels: more than zrak reads (sides up to " + std::to_string(kZrakOiioMaxSide) +
+                               ", at most " + std::to_string(kZrakOiioMaxValues) + " channel values)");
+  const size_t sample_bytes = largest > 255 ? 2 : 1;
+  const size_t samples = size_t(w) * size_t(h) * size_t(channels);
+  if (bytes.size() - at < samples * sample_bytes)
+    throw bad("a " + std::to_string(w) + "x" + std::to_string(h) + " image needs " +
+              std::to_string(samples * sample_bytes) + " bytes of samples, this one has " +
+              std::to_string(bytes.size() - at));
+  // One decoded value per possible sample: the curve is evaluated 256 (or 65536) times, not
+  // once per sample. × (1 / largest) rather than / largest, as OpenImageIO converts: the last
+  // bits the textures had before.
+  std::vector<float> decoded(largest + 1);
+  const float scale = 1.0f / float(largest);
+  for (size_t v = 0; v <= largest; ++v) decoded[v] = srgb_to_linear(float(v) * scale);
+  const auto* p = reinterpret_cast<const unsigned char*>(bytes.data()) + at;
+  std::vector<float> rgb(size_t(w) * size_t(h) * 3);
+  for (size_t i = 0; i < size_t(w) * size_t(h); ++i)
+    for (int c = 0; c < 3; ++c) {
+      const size_t k = i * size_t(channels) + size_t(channels == 3 ? c : 0);
+      const size_t v = sample_bytes == 2 ? size_t(p[2 * k]) << 8 | p[2 * k + 1] : p[k];
+      if (v > largest)
+        throw bad("sample " + std::to_string(k) + " is " + std::to_string(v) + ", above the largest value " +
+                  std::to_string(largest));
+      rgb[i * 3 + size_t(c)] = decoded[v];
+    }
+  width = int(w);
+  height = int(h);
+  return rgb;
+}
+
 }  // namespace
 
 float srgb_to_linear(float c) {
@@ -205,6 +344,7 @@ void write_image(const std::string& path, int width, int height, const std::vect
     srgb.resize(rgb.size());
     std::transform(rgb.begin(), rgb.end(), srgb.begin(), encode_srgb8);
   }
+  if (ext == ".pfm") return write_pfm(path, width, height, rgb);
   // The temporary keeps the extension last, so OIIO picks the writer from it.
   write_output(path, [&](const std::string& tmp) {
     std::string why;
@@ -269,7 +409,10 @@ std::vector<float> read_image(const std::string& path, int& width, int& height) 
   require_within_read_root(path);
   std::error_code ec;
   if (!fs::exists(path, ec)) throw InputError(path, "cannot open image: no such file");
-  if (lower(fs::path(path).extension().string()) == ".png") return read_png(path, read_file(path), width, height);
+  const std::string ext = lower(fs::path(path).extension().string());
+  if (ext == ".png") return read_png(path, read_file(path), width, height);
+  if (ext == ".pfm") return read_pfm(path, read_file(path), width, height);
+  if (ext == ".ppm" || ext == ".pgm") return read_pnm(path, read_file(path), width, height);
   ZrakOiioImage image{};
   char message[kMessageSize] = "";
   if (!oiio().read(path.c_str(), &image, message, sizeof message)) throw InputError(path, message);

@@ -1,5 +1,5 @@
-// Image files: PNG written through libpng; everything else through OpenImageIO, loaded on
-// first use as libzrak_oiio.so (host/core/oiio_module.cpp says why).
+// Image files: PNG through libpng and PFM (float) by zrak's own code; everything else through
+// OpenImageIO, loaded on first use as libzrak_oiio.so (host/core/oiio_module.cpp says why).
 #pragma once
 
 #include <cstddef>
@@ -10,11 +10,12 @@
 namespace zrak {
 
 // Writes linear float RGB (3 floats per pixel, rows top to bottom): 8-bit sRGB for PNG/JPEG/
-// TGA/PPM, float for EXR/HDR. Written under a temporary name beside `path` and renamed, so an
+// TGA/PPM, float for EXR/HDR/PFM. Written under a temporary name beside `path` and renamed, so an
 // existing file is replaced only by a complete new image. Throws zrak::Error naming the file.
 void write_image(const std::string& path, int width, int height, const std::vector<float>& rgb);
 
-// Reads any image OpenImageIO reads as float RGB (sRGB files are decoded to linear).
+// Reads any image OpenImageIO reads as float RGB (sRGB files are decoded to linear); PNG and
+// PFM without loading it.
 // Throws zrak::InputError naming the file.
 std::vector<float> read_image(const std::string& path, int& width, int& height);
 
