@@ -26,7 +26,7 @@ add_library(zrak_ray_file STATIC ray_file.cpp)
 target_link_libraries(zrak_ray_file PUBLIC zrak_core)
 
 add_executable(zrak main.cpp devices.cpp trace.cpp render.cpp animate.cpp bart.cpp frames.cpp bench.cpp bench_scene.cpp
-  bench_demos.cpp)
+  bench_demos.cpp compare.cpp)
 target_link_libraries(zrak PRIVATE zrak_demos)
 target_link_libraries(zrak PRIVATE zrak_thesis_fps)
 target_link_libraries(zrak PRIVATE zrak_ray_file)

@@ -41,4 +41,10 @@ int run_bart(const BartOptions& o);
 
 int run_devices();
 
+// `zrak compare A B` (compare.cpp): the largest and mean difference and how many pixels differ.
+struct CompareOptions {
+  std::string a, b;
+};
+int run_compare(const CompareOptions& o);
+
 }  // namespace zrak::cli

@@ -1,4 +1,4 @@
-// zrak — command-line entry: devices, render, bart, trace, bench.
+// zrak — command-line entry: devices, render, bart, trace, compare, bench.
 #include <CLI/CLI.hpp>
 
 #include <charconv>
@@ -80,6 +80,12 @@ int main(int argc, char** argv) {
   trace_cmd->add_flag("--any", trace.any, "Occlusion only: one uint32 per ray, 1 = hit in [tmin, tmax]");
   trace_cmd->add_option("--device", trace.device, "Device index or name substring");
 
+  zrak::cli::CompareOptions compare;
+  CLI::App* compare_cmd = app.add_subcommand(
+      "compare", "How far two images of the same size are apart: largest and mean difference, pixels differing");
+  compare_cmd->add_option("a", compare.a, "An image (.pfm and .exr compare exactly; .png as its 8-bit values)")->required();
+  compare_cmd->add_option("b", compare.b, "The image to compare it with")->required();
+
   zrak::BenchOptions bench;
   CLI::App* bench_cmd = app.add_subcommand("bench", "Build time and Mrays/s, beside Embree");
   zrak::SceneBenchOptions scene_bench;
@@ -137,6 +143,7 @@ int main(int argc, char** argv) {
       return zrak::cli::run_bart(bart);
     }
     if (trace_cmd->parsed()) return zrak::cli::run_trace(trace);
+    if (compare_cmd->parsed()) return zrak::cli::run_compare(compare);
     if (bench_cmd->parsed()) {
       if (bench_demos) {
         if (bench_cmd->count("--runs") > 0) demo_bench.runs = bench.runs;
