@@ -179,7 +179,8 @@ void write_csv(const std::string& path, const std::vector<Measurement>& m) {
 
 // FPS against tile size (log₂ axis), one line per resolution (point light), one chart per
 // demo side by side; the thesis's figures for the same sizes in the same colours, dashed
-// with hollow squares. Labels need a font (fonts-dejavu-core); without one the chart has none.
+// with hollow squares. Labels need a font (fonts-dejavu-core) and OpenImageIO; without either
+// the chart has none.
 void write_chart(const std::string& path, const std::vector<Measurement>& m, const std::vector<std::string>& demos,
                  const DemoBenchOptions& o) {
   const int panel_w = 420, panel_h = 320, margin = 50;
@@ -297,8 +298,15 @@ void write_chart(const std::string& path, const std::vector<Measurement>& m, con
     texts.push_back(t);
   }
   std::vector<float> pixels = rgb;
-  if (!render_text(pixels, width, height, texts, "DejaVuSans"))
-    std::fprintf(stderr, "zrak bench: no font for the chart's labels (install fonts-dejavu-core)\n");
+  try {
+    if (!render_text(pixels, width, height, texts, "DejaVuSans"))
+      std::fprintf(stderr, "zrak bench: no font for the chart's labels (install fonts-dejavu-core)\n");
+  } catch (const Error& e) {
+    // OpenImageIO draws the text, loaded only now: where its module is missing (the GPU
+    // check's bundle leaves its 260 libraries out, tools/gpu-check.sh) the chart is drawn
+    // without labels rather than lost after minutes of measuring.
+    std::fprintf(stderr, "zrak bench: the chart has no labels: %s\n", e.what());
+  }
   // Written as colours, not radiance: write_image encodes linear values to sRGB, so decode.
   for (float& v : pixels) v = v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);
   write_image(path, width, height, pixels);
