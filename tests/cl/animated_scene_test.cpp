@@ -9,6 +9,7 @@
 #include "host/render/renderer.h"
 #include "host/animated/animated_scene.h"
 #include "tests/support/cl_fixture.h"
+#include "tests/support/test_meshes.h"
 
 using namespace zrak;
 
@@ -51,8 +52,8 @@ double mean_difference(const std::vector<float>& a, const std::vector<float>& b)
 }  // namespace
 
 TEST_CASE("animated scenes: a frame of BART's Robots and Kitchen renders, and later frames move", "[cl]") {
-  for (const char* path : {ZRAK_SOURCE_DIR "/scenes/bart/robots/aff/Robot.aff",
-                           ZRAK_SOURCE_DIR "/scenes/bart/kitchen/aff/kitchen.aff"}) {
+  for (const std::string& path : {test::source_path("scenes/bart/robots/aff/Robot.aff"),
+                                  test::source_path("scenes/bart/kitchen/aff/kitchen.aff")}) {
     CAPTURE(path);
     AnimatedScene a = load_animated_scene(path);
     REQUIRE(a.frame_count == 800);
@@ -75,8 +76,8 @@ TEST_CASE("animated scenes: a frame of BART's Robots and Kitchen renders, and la
 // two ways, about one run in eight: 50 repeats catch a 1-in-10 flake 99.5 % of the time.)
 TEST_CASE("animated scenes: the same time gives the same frame bit for bit, 50 times over and at packet widths 1, 8, 16",
           "[cl]") {
-  for (const char* path : {ZRAK_SOURCE_DIR "/scenes/bart/robots/aff/Robot.aff",
-                           ZRAK_SOURCE_DIR "/scenes/bart/kitchen/aff/kitchen.aff"}) {
+  for (const std::string& path : {test::source_path("scenes/bart/robots/aff/Robot.aff"),
+                                  test::source_path("scenes/bart/kitchen/aff/kitchen.aff")}) {
     CAPTURE(path);
     AnimatedScene a = load_animated_scene(path);
     RenderSettings s = a.scene.settings;
@@ -99,7 +100,7 @@ TEST_CASE("animated scenes: the same time gives the same frame bit for bit, 50 t
 }
 
 TEST_CASE("animated scenes: a character's pose differs between clips and between times", "[cl]") {
-  AnimatedScene a = load_animated_scene(ZRAK_SOURCE_DIR "/scenes/characters/robot-expressive/RobotExpressive.glb");
+  AnimatedScene a = load_animated_scene(test::source_path("scenes/characters/robot-expressive/RobotExpressive.glb"));
   REQUIRE(a.characters.size() == 1);
   REQUIRE(a.characters[0].character.clips.size() == 14);
   Renderer renderer(test_cl_context(), a.scene);

@@ -19,6 +19,7 @@
 #include "host/accel/ray_sets.h"
 #include "host/render/renderer.h"
 #include "tests/support/cl_fixture.h"
+#include "tests/support/test_meshes.h"
 
 using namespace zrak;
 using namespace zrak::demo;
@@ -271,7 +272,7 @@ TEST_CASE("demos: robot renders, its balls orbit, and the clip changes its pose"
   CHECK(a.characters[0].character.cycling());
 
   // Another character in the robot's place, scaled to the same height.
-  std::unique_ptr<Demo> dwarf = make_demo("robot", ZRAK_SOURCE_DIR "/scenes/characters/dwarf/dwarf1.ms3d");
+  std::unique_ptr<Demo> dwarf = make_demo("robot", test::source_path("scenes/characters/dwarf/dwarf1.ms3d"));
   AnimatedScene d = dwarf->build();
   report("robot (dwarf)", d.scene);
   REQUIRE(d.characters.size() == 1);

@@ -168,11 +168,11 @@ void compare_with_embree(const std::string& path) {
 }  // namespace
 
 TEST_CASE("zrak's closest-hit and occlusion queries agree with Embree on the bunny", "[cl][embree]") {
-  compare_with_embree(ZRAK_SOURCE_DIR "/scenes/bunny/bun_zipper.ply");
+  compare_with_embree(test::bunny_path());
 }
 
 TEST_CASE("zrak's closest-hit and occlusion queries agree with Embree on the dragon", "[cl][embree]") {
-  compare_with_embree(ZRAK_TEST_DATA_DIR "/dragon/dragon_vrip_res2.ply");
+  compare_with_embree(test::data_path("dragon/dragon_vrip_res2.ply"));
 }
 
 #endif  // ZRAK_HAVE_EMBREE

@@ -11,6 +11,7 @@
 #include "kernels/shared/zrak_shared.h"
 #include "tests/support/cl_fixture.h"
 #include "tests/support/temp_dir.h"
+#include "tests/support/test_meshes.h"
 
 using namespace zrak;
 using zrak::test::TempDir;
@@ -30,7 +31,7 @@ const char* kTinySource = "__kernel void add_one(__global uint* x) { x[get_globa
 }  // namespace
 
 TEST_CASE("kernel source: includes expanded once each, #line markers name real files", "[cl]") {
-  const std::string src = expand_kernel_source(std::string(ZRAK_SOURCE_DIR) + "/kernels", "zrak.cl");
+  const std::string src = expand_kernel_source(test::source_path("kernels"), "zrak.cl");
   CHECK(src.find("#line 1 \"kernels/shared/zrak_shared.h\"") != std::string::npos);
   CHECK(src.find("#line 1 \"kernels/stages/intersect_closest.cl\"") != std::string::npos);
   CHECK(src.find("#include \"") == std::string::npos);  // (the host-only <cstdint> branch stays)

@@ -14,6 +14,7 @@
 #include "host/scene/scene_file.h"
 #include "tests/support/cl_fixture.h"
 #include "tests/support/render_scenes.h"
+#include "tests/support/test_meshes.h"
 
 using namespace zrak;
 using namespace zrak::test;
@@ -255,8 +256,8 @@ TEST_CASE("renderer: a small memory budget gives the same image in more, smaller
 TEST_CASE("renderer: the Cornell box, the teapot and the bunny render as real pictures", "[cl]") {
   // The Cornell box in its scene (lit from its ceiling light); the models on their own (lit
   // by the default light load_scene gives a bare model).
-  for (const char* path : {ZRAK_SOURCE_DIR "/scenes/cornell_spheres.json", ZRAK_TEST_DATA_DIR "/teapot/teapot.obj",
-                           ZRAK_SOURCE_DIR "/scenes/bunny/bun_zipper.ply"}) {
+  for (const std::string& path : {test::source_path("scenes/cornell_spheres.json"), test::data_path("teapot/teapot.obj"),
+                                  test::bunny_path()}) {
     CAPTURE(path);
     Scene scene = load_scene(path);
     RenderSettings s = scene.settings;

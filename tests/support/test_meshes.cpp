@@ -1,14 +1,19 @@
 #include "tests/support/test_meshes.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <random>
 
 #include "host/accel/primitive.h"
 
 namespace zrak::test {
 
-std::string data_path(const std::string& relative) { return std::string(ZRAK_TEST_DATA_DIR) + "/" + relative; }
-std::string bunny_path() { return std::string(ZRAK_SOURCE_DIR) + "/scenes/bunny/bun_zipper.ply"; }
+std::string source_path(const std::string& relative) {
+  const char* dir = std::getenv("ZRAK_TEST_SOURCE_DIR");
+  return std::string(dir != nullptr && *dir != '\0' ? dir : ZRAK_SOURCE_DIR) + "/" + relative;
+}
+std::string data_path(const std::string& relative) { return source_path("tests/data/" + relative); }
+std::string bunny_path() { return source_path("scenes/bunny/bun_zipper.ply"); }
 
 namespace {
 

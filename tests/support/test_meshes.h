@@ -11,8 +11,12 @@
 
 namespace zrak::test {
 
-std::string data_path(const std::string& relative);  // tests/data/…
-std::string bunny_path();                             // scenes/bunny/bun_zipper.ply
+// The repository's files the tests read: under $ZRAK_TEST_SOURCE_DIR when it is set (a copy of
+// them elsewhere: tools/gpu-check.sh runs the [cl] tests from its bundle on a machine without
+// this source tree), else in the source tree the tests were built from.
+std::string source_path(const std::string& relative);  // scenes/…, kernels/…
+std::string data_path(const std::string& relative);    // tests/data/…
+std::string bunny_path();                               // scenes/bunny/bun_zipper.ply
 
 // `count` random triangles in the unit cube (sizes from tiny to large), seeded.
 Mesh random_soup(size_t count, uint32_t seed);
