@@ -170,6 +170,14 @@ if(ZRAK_SLOW_CLI_TESTS)
     ${ZRAK_BIN} ${CMAKE_CURRENT_BINARY_DIR}/bench-demos driving 32)
 endif()
 
+# zrak compare on PFM renders (tools/zrak/compare.cpp): no OpenImageIO, exact differences.
+zrak_cli_script("compare: the largest difference, the pixels differing, size and read errors" compare_test.sh
+  ${ZRAK_BIN} ${PROJECT_SOURCE_DIR}/scenes/cornell_spheres.json ${CMAKE_CURRENT_BINARY_DIR}/compare)
+# tools/gpu-check.sh (issue 12): a bundle of this build, run on PoCL in its quick mode (~20 s on
+# 2 cores, most of it gzip packing and unpacking the ~100 MiB payload).
+zrak_cli_script("gpu-check: the bundle fits 60 MiB, runs every step on PoCL, lists devices from a clean directory"
+  gpu_check_test.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/gpu-check)
+
 # The layer order the build enforces (tools/check_layers.cmake) refuses what it should.
 add_test(NAME "cli: layers: an upward include and an include cycle fail the check"
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_layers_test.sh ${PROJECT_SOURCE_DIR})
