@@ -37,10 +37,13 @@ catch_discover_tests(zrak_cl_tests TEST_PREFIX "cl: " EXTRA_ARGS --warn NoTests
 # The renderer's and the ray queries' tests once more at packet width 1: the one-ray
 # traversal GPUs take (CPUs take 16-ray packets by default, so the tests above would not
 # see a fault in it). traversal_test and animated_scene_test cover widths 1, 8 and 16
-# themselves.
+# themselves. The second variable goes in ENVIRONMENT_MODIFICATION: catch_discover_tests
+# splits a value holding two, "A=1;B=2", into an ENVIRONMENT of A=1 and a stray property
+# named B=2 (these once ran at the default width so).
 catch_discover_tests(zrak_cl_tests TEST_PREFIX "cl width 1: " EXTRA_ARGS --warn NoTests
   TEST_SPEC "renderer:*,instances:*,demos:*,preview:*,camera:*,[embree]"
-  PROPERTIES ENVIRONMENT "ZRAK_CACHE_DIR=${CMAKE_BINARY_DIR}/test-kernel-cache;ZRAK_PACKET_WIDTH=1")
+  PROPERTIES ENVIRONMENT "ZRAK_CACHE_DIR=${CMAKE_BINARY_DIR}/test-kernel-cache"
+  ENVIRONMENT_MODIFICATION "ZRAK_PACKET_WIDTH=set:1")
 
 # The CLI as a user runs it: bad input gives one message and a non-zero exit.
 add_subdirectory(cli)
