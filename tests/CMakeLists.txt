@@ -32,8 +32,31 @@ target_link_libraries(zrak_cl_tests PRIVATE zrak_demos)
 target_include_directories(zrak_cl_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(zrak_cl_tests PRIVATE ${ZRAK_TEST_DEFS})
 # Tests share one kernel cache in the build tree (the first test compiles, the rest load).
-catch_discover_tests(zrak_cl_tests TEST_PREFIX "cl: " EXTRA_ARGS --warn NoTests
+# The [multi] tests need two devices: below.
+catch_discover_tests(zrak_cl_tests TEST_PREFIX "cl: " EXTRA_ARGS --warn NoTests TEST_SPEC "~[multi]"
   PROPERTIES ENVIRONMENT "ZRAK_CACHE_DIR=${CMAKE_BINARY_DIR}/test-kernel-cache")
+# One frame on two devices of one kind (tests/cl/multi_device_test.cpp): PoCL lists a CPU
+# device per entry of POCL_DEVICES, so CPU-only CI has two. (The second variable in
+# ENVIRONMENT_MODIFICATION: see "cl width 1:" below.)
+catch_discover_tests(zrak_cl_tests TEST_PREFIX "cl two devices: " EXTRA_ARGS --warn NoTests
+  TEST_SPEC "[multi]~[oclgrind]"
+  PROPERTIES ENVIRONMENT "ZRAK_CACHE_DIR=${CMAKE_BINARY_DIR}/test-kernel-cache"
+  ENVIRONMENT_MODIFICATION "POCL_DEVICES=set:pthread pthread")
+# Devices of unlike arithmetic, where Oclgrind is installed (it is no dependency of zrak's):
+# an ICD list in the build tree names it beside the system's drivers.
+find_file(ZRAK_OCLGRIND_ICD liboclgrind-rt-icd.so PATHS /usr/lib/oclgrind /usr/lib/x86_64-linux-gnu/oclgrind
+  NO_DEFAULT_PATH)
+if(ZRAK_OCLGRIND_ICD)
+  set(ZRAK_OCLGRIND_ICD_DIR ${CMAKE_BINARY_DIR}/oclgrind-icd)
+  file(WRITE ${ZRAK_OCLGRIND_ICD_DIR}/oclgrind.icd "${ZRAK_OCLGRIND_ICD}\n")
+  file(GLOB ZRAK_SYSTEM_ICDS /etc/OpenCL/vendors/*.icd)
+  if(ZRAK_SYSTEM_ICDS)
+    file(COPY ${ZRAK_SYSTEM_ICDS} DESTINATION ${ZRAK_OCLGRIND_ICD_DIR})
+  endif()
+  catch_discover_tests(zrak_cl_tests TEST_PREFIX "cl oclgrind: " EXTRA_ARGS --warn NoTests TEST_SPEC "[oclgrind]"
+    PROPERTIES ENVIRONMENT "ZRAK_CACHE_DIR=${CMAKE_BINARY_DIR}/test-kernel-cache"
+    ENVIRONMENT_MODIFICATION "OCL_ICD_VENDORS=set:${ZRAK_OCLGRIND_ICD_DIR}")
+endif()
 # The renderer's and the ray queries' tests once more at packet width 1: the one-ray
 # traversal GPUs take (CPUs take 16-ray packets by default, so the tests above would not
 # see a fault in it). traversal_test and animated_scene_test cover widths 1, 8 and 16

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <vector>
 
 #include "demos/common/session.h"
 #include "host/core/check.h"
@@ -23,7 +24,7 @@ int run_headless(const Options& o, const std::string& demo_name) {
   session.write_csv_header(csv);
   const RenderSettings& s = session.controls().settings;
   std::printf("zrak-%s: %s\n  device: %s\n  %d frames at %dx%d, %.4f s apart, into %s\n", demo_name.c_str(),
-              session.demo().description().c_str(), session.cl().device().summary().c_str(), frames, s.width,
+              session.demo().description().c_str(), session.device_summary().c_str(), frames, s.width,
               s.height, dt, o.out.c_str());
   if (session.controls().progressive)
     std::printf("  progressive refinement: %d pass%s of %d spp per frame, accumulated while nothing changes\n",
@@ -31,6 +32,7 @@ int run_headless(const Options& o, const std::string& demo_name) {
   std::fflush(stdout);
   double update_total = 0.0, render_total = 0.0;
   int done = 0;
+  std::vector<size_t> device_rays(session.devices().size(), 0);  // camera rays per device, all frames
   const Clock::time_point start = Clock::now();
   for (int f = 0; f < frames; ++f) {
     const FrameResult r = session.frame(f, f == 0 ? 0.0 : dt, {}, HeldInput{}, /*rethrow=*/true);
@@ -41,6 +43,8 @@ int run_headless(const Options& o, const std::string& demo_name) {
     session.write_csv_row(csv, f, t);
     update_total += session.update_ms();
     render_total += session.render_ms();
+    for (size_t i = 0; i < device_rays.size() && i < session.stats().devices.size(); ++i)
+      device_rays[i] += session.stats().devices[i].camera_rays;
     ++done;
     if (o.fps_log)
       std::printf("  frame %4d: update %.2f ms, render %.2f ms (%.2f FPS), %.2f Mrays/s, %d spp\n", f,
@@ -54,6 +58,15 @@ int run_headless(const Options& o, const std::string& demo_name) {
   const double wall = ms_since(start);
   std::printf("  %d frames in %.2f s (with PNG writes): update %.2f ms + render %.2f ms per frame = %.2f FPS\n", done,
               wall / 1e3, update_total / done, render_total / done, 1e3 * done / std::max(1e-6, update_total + render_total));
+  if (device_rays.size() > 1) {
+    size_t all = 0;
+    for (size_t n : device_rays) all += n;
+    std::printf("  tiles:");
+    for (size_t i = 0; i < device_rays.size(); ++i)
+      std::printf("%s device %d %.1f%%", i ? "," : "", session.devices().get()[i]->device().index,
+                  all > 0 ? 100.0 * static_cast<double>(device_rays[i]) / static_cast<double>(all) : 0.0);
+    std::printf(" of the camera rays\n");
+  }
   if (session.controls().progressive)
     std::printf("  progressive refinement: %d sample%s per pixel in the last frame\n", session.samples(),
                 session.samples() == 1 ? "" : "s");

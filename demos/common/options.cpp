@@ -21,7 +21,9 @@ std::optional<int> parse_options(int argc, char** argv, const std::string& demo_
   }
   CLI::App app{"zrak-" + demo_name + " — an interactive zrak demo (a window, or --headless)"};
   app.footer(footer);
-  app.add_option("--device", o.device, "Device index or name substring (default: ZRAK_DEVICE, then the first GPU)");
+  app.add_option("--device", o.device,
+                 "Device index or name substring, or several to share each frame: all, 0,1 (default: ZRAK_DEVICE, then "
+                 "the first GPU)");
   app.add_option("--size", o.size, "Render size WxH (default: the demo's)");
   app.add_flag("--headless", o.headless, "No window: render --frames N to --out DIR");
   app.add_option("--frames", o.frames, "Frames to render (headless: default 30; window: quit after N)")

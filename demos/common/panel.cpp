@@ -17,7 +17,7 @@ void draw_status(Session& s, const std::string& demo_name, const std::string& gl
   ImGui::PushTextWrapPos(ImGui::GetFontSize() * 28.0f);
   ImGui::TextWrapped("%s: %s", demo_name.c_str(), s.demo().description().c_str());
   ImGui::PopTextWrapPos();
-  ImGui::Text("device: %s", s.cl().device().name.c_str());
+  ImGui::Text("device: %s", s.devices().names().c_str());
   ImGui::Text("GL %s", gl_version.substr(0, gl_version.find(',')).c_str());
   ImGui::Separator();
   ImGui::Text("%.2f FPS   update %.2f ms   render %.2f ms", fps, s.update_ms(), s.render_ms());

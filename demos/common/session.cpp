@@ -23,6 +23,15 @@ void add_pass(RenderStats& total, const RenderStats& pass) {
   total.queue_bytes = pass.queue_bytes;
   total.queue_capacity = pass.queue_capacity;
   total.total_ms += pass.total_ms;
+  if (total.devices.size() != pass.devices.size()) {
+    total.devices = pass.devices;
+  } else {
+    for (size_t i = 0; i < total.devices.size(); ++i) {
+      total.devices[i].batches += pass.devices[i].batches;
+      total.devices[i].camera_rays += pass.devices[i].camera_rays;
+      total.devices[i].device_ms += pass.devices[i].device_ms;
+    }
+  }
 }
 
 }  // namespace
@@ -62,8 +71,14 @@ Session::Session(const Options& o, const std::string& demo_name) : options_(o) {
   controls_.progressive = o.progressive > 0 || (o.progressive < 0 && !o.headless);
   passes_ = std::max(1, o.progressive);
 
-  cl_ = std::make_unique<ClContext>(select_device(o.device));
-  renderer_ = std::make_unique<Renderer>(*cl_, scene_.scene);
+  devices_ = std::make_unique<ClContexts>(select_devices(o.device));
+  renderer_ = std::make_unique<Renderer>(devices_->get(), scene_.scene);
+}
+
+std::string Session::device_summary() const {
+  std::string out;
+  for (const ClContext* cl : devices_->get()) out += (out.empty() ? "" : "; ") + cl->device().summary();
+  return out;
 }
 
 double Session::mrays_per_s() const {

@@ -30,12 +30,15 @@ struct FrameResult {
 
 class Session {
  public:
-  // Builds the demo's scene, applies --size, loads --script, opens the device (--device).
+  // Builds the demo's scene, applies --size, loads --script, opens the device or devices
+  // (--device N|substring, or several: all, 0,1 — they share each frame).
   Session(const Options& o, const std::string& demo_name);
 
   Demo& demo() { return *demo_; }
   Controls& controls() { return controls_; }
-  const ClContext& cl() const { return *cl_; }
+  const ClContexts& devices() const { return *devices_; }
+  // Each device's DeviceInfo::summary(), "; " between them.
+  std::string device_summary() const;
   const std::vector<float>& image() const { return image_; }
   int image_width() const { return image_w_; }
   int image_height() const { return image_h_; }
@@ -66,7 +69,7 @@ class Session {
   Options options_;
   std::unique_ptr<Demo> demo_;
   AnimatedScene scene_;
-  std::unique_ptr<ClContext> cl_;
+  std::unique_ptr<ClContexts> devices_;
   std::unique_ptr<Renderer> renderer_;
   Controls controls_;
   std::vector<ScriptEvent> script_;

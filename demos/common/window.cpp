@@ -267,11 +267,11 @@ int run_window(const Options& o, const std::string& demo_name) {
 
   Session session(o, demo_name);
   if (o.size.empty()) glfwSetWindowSize(gw.get(), session.controls().settings.width, session.controls().settings.height);
-  glfwSetWindowTitle(gw.get(), ("zrak — " + demo_name + " — " + session.cl().device().name).c_str());
+  glfwSetWindowTitle(gw.get(), ("zrak — " + demo_name + " — " + session.devices().names()).c_str());
 
   WindowLoop loop(o, demo_name, gw, session);
   std::printf("zrak-%s: %s\n  device: %s\n  OpenGL %s (%s path, ImGui %s backend)\n", demo_name.c_str(),
-              session.demo().description().c_str(), session.cl().device().summary().c_str(), gw.version().c_str(),
+              session.demo().description().c_str(), session.device_summary().c_str(), gw.version().c_str(),
               gw.core() ? "3.3 core" : "2.1", gw.core() ? "OpenGL3" : "OpenGL2");
   std::fflush(stdout);
   loop.run();

@@ -126,6 +126,10 @@ DeviceInfo select_device(const std::string& spec_arg) {
       if (d.type & CL_DEVICE_TYPE_GPU) return d;
     return devices.front();
   }
+  // A list would otherwise be read as a name that nothing contains: say what is wrong.
+  if (is_device_list(spec))
+    throw Error(origin + " '" + spec + "': this runs on one device (several share a frame in zrak render, bart, "
+                "bench --scene, bench --demos and the demos); give one index or name");
   const bool numeric = std::all_of(spec.begin(), spec.end(), [](unsigned char c) { return std::isdigit(c); });
   if (numeric) {
     const long i = std::strtol(spec.c_str(), nullptr, 10);
@@ -136,6 +140,68 @@ DeviceInfo select_device(const std::string& spec_arg) {
   for (const DeviceInfo& d : devices)
     if (lower(d.platform_name + " " + d.name + " " + d.vendor).find(needle) != std::string::npos) return d;
   throw Error(origin + " '" + spec + "': no device name contains it; found:" + list_for_message(devices));
+}
+
+namespace {
+
+std::string trimmed(const std::string& s) {
+  const size_t b = s.find_first_not_of(" \t");
+  if (b == std::string::npos) return "";
+  return s.substr(b, s.find_last_not_of(" \t") - b + 1);
+}
+
+// One item of a device list: an index or a name substring, as select_device() reads them;
+// `context` ("--device '0,7'") opens the message.
+DeviceInfo find_listed_device(const std::vector<DeviceInfo>& devices, const std::string& item,
+                              const std::string& context) {
+  const bool numeric = std::all_of(item.begin(), item.end(), [](unsigned char c) { return std::isdigit(c); });
+  if (numeric) {
+    const long i = item.size() <= 9 ? std::strtol(item.c_str(), nullptr, 10) : -1;
+    if (i >= 0 && i < static_cast<long>(devices.size())) return devices[static_cast<size_t>(i)];
+    throw Error(context + ": no device with index " + item + "; found:" + list_for_message(devices));
+  }
+  const std::string needle = lower(item);
+  for (const DeviceInfo& d : devices)
+    if (lower(d.platform_name + " " + d.name + " " + d.vendor).find(needle) != std::string::npos) return d;
+  throw Error(context + ": no device name contains '" + item + "'; found:" + list_for_message(devices));
+}
+
+}  // namespace
+
+bool is_device_list(const std::string& spec) {
+  return lower(trimmed(spec)) == "all" || spec.find(',') != std::string::npos;
+}
+
+std::vector<DeviceInfo> select_devices(const std::string& spec_arg) {
+  std::string spec = spec_arg;
+  std::string origin = "--device";
+  if (spec.empty()) {
+    if (const char* env = std::getenv("ZRAK_DEVICE"); env != nullptr && *env != '\0') {
+      spec = env;
+      origin = "ZRAK_DEVICE";
+    }
+  }
+  if (!is_device_list(spec)) return {select_device(spec_arg)};
+  const std::vector<DeviceInfo> devices = list_devices();
+  if (lower(trimmed(spec)) == "all") return devices;
+  const std::string context = origin + " '" + spec + "'";
+  std::vector<DeviceInfo> out;
+  for (size_t begin = 0;;) {
+    const size_t comma = spec.find(',', begin);
+    const size_t length = comma == std::string::npos ? std::string::npos : comma - begin;
+    const std::string item = trimmed(spec.substr(begin, length));
+    if (item.empty()) throw Error(context + ": an empty item in the list (expected e.g. 0,1 or all)");
+    const DeviceInfo d = find_listed_device(devices, item, context);
+    // Two contexts on one device would only split its time between them.
+    for (const DeviceInfo& o : out)
+      if (o.index == d.index)
+        throw Error(context + ": device " + std::to_string(d.index) + " (" + d.name + ") is named twice; found:" +
+                    list_for_message(devices));
+    out.push_back(d);
+    if (comma == std::string::npos) break;
+    begin = comma + 1;
+  }
+  return out;
 }
 
 namespace {
@@ -199,6 +265,22 @@ Program& ClContext::program(int packet_width) {
   std::unique_ptr<Program>& p = programs_[packet_width];
   if (!p) p = std::make_unique<Program>(*this, kernel_program_source(), kernel_build_options(device_, packet_width));
   return *p;
+}
+
+ClContexts::ClContexts(const std::vector<DeviceInfo>& devices) {
+  ZK_ASSERT(!devices.empty(), "ClContexts needs at least one device");
+  for (const DeviceInfo& d : devices) {
+    owned_.push_back(std::make_unique<ClContext>(d));
+    pointers_.push_back(owned_.back().get());
+  }
+}
+
+std::string ClContexts::names() const {
+  if (pointers_.size() == 1) return pointers_.front()->device().name;
+  std::string out;
+  for (const ClContext* c : pointers_)
+    out += (out.empty() ? "" : ", ") + std::to_string(c->device().index) + ": " + c->device().name;
+  return out;
 }
 
 }  // namespace zrak

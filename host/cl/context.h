@@ -40,6 +40,15 @@ std::vector<DeviceInfo> list_devices();
 // Throws zrak::Error listing the devices found when nothing matches.
 DeviceInfo select_device(const std::string& spec);
 
+// Several devices for one frame (docs/architecture.md, "Several devices"): `spec` is "all"
+// (every device of list_devices()), a comma-separated list of single specs ("0,1",
+// "nvidia,pthread"), or one spec as select_device() takes it (then one device). "" reads
+// ZRAK_DEVICE the same way, else the default device. Throws zrak::Error naming the spec and
+// listing the devices when an item matches nothing, is empty, or names a device twice.
+std::vector<DeviceInfo> select_devices(const std::string& spec);
+// Whether `spec` asks for several devices ("all" or a list with a comma).
+bool is_device_list(const std::string& spec);
+
 class Program;
 
 class ClContext {
@@ -67,6 +76,22 @@ class ClContext {
   ClHandle<cl_context> context_;
   ClHandle<cl_command_queue> queue_;
   std::map<int, std::unique_ptr<Program>> programs_;  // by packet width
+};
+
+// One context per device of select_devices(), opened in order: what a Renderer shares a
+// frame among (Renderer(contexts.get(), scene)).
+class ClContexts {
+ public:
+  explicit ClContexts(const std::vector<DeviceInfo>& devices);
+  const std::vector<ClContext*>& get() const { return pointers_; }
+  ClContext& front() const { return *pointers_.front(); }
+  size_t size() const { return pointers_.size(); }
+  // "pthread-haswell-AMD EPYC", or "0: A, 1: B" for several.
+  std::string names() const;
+
+ private:
+  std::vector<std::unique_ptr<ClContext>> owned_;
+  std::vector<ClContext*> pointers_;
 };
 
 }  // namespace zrak

@@ -90,6 +90,10 @@ std::string kernel_build_options(const DeviceInfo& device, int packet_width) {
   // OpenCL lets float division be off by 2.5 ulp; where the device can divide exactly, ask
   // for it, so that it computes what the host reference computes.
   if (device.correctly_rounded_divide) options += " -cl-fp32-correctly-rounded-divide-sqrt";
+  // Oclgrind 21.10 (a simulator, useful beside PoCL as a device of another kind) cannot run
+  // what its own compiler optimises: "Undefined external function:
+  // llvm.experimental.noalias.scope.decl" when the kernels are created.
+  if (device.platform_name == "Oclgrind") options += " -cl-opt-disable";
   return options;
 }
 

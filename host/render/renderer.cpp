@@ -1,11 +1,15 @@
 #include "host/render/renderer.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <climits>
 #include <cstring>
 #include <deque>
+#include <exception>
+#include <mutex>
 #include <numeric>
+#include <thread>
 
 #include "host/core/check.h"
 #include "host/device/flatten.h"
@@ -16,6 +20,11 @@ namespace {
 
 // Camera rays per batch at most; fewer when the shadow queue would not fit the budget.
 constexpr size_t kMaxBatchRays = size_t(1) << 18;  // a 1024² frame in 4 batches: a moving progress bar
+// Several devices: a batch holds at most 1/(4 × devices) of the frame's camera rays (but
+// never fewer than kMinSharedBatchRays), so that the last batches are short and the devices
+// finish close together (docs/architecture.md, "Several devices").
+constexpr size_t kBatchesPerDevice = 4;
+constexpr size_t kMinSharedBatchRays = 1024;
 
 // Pixel indices in tile order: tiles row by row, pixels row by row inside a tile.
 std::vector<zk_u32> tile_order(int width, int height, int tile) {
@@ -73,52 +82,13 @@ const char* stage_name(Stage s) {
   return names[static_cast<int>(s)];
 }
 
-Renderer::Renderer(ClContext& cl, const Scene& scene, int packet_width) try
-    : cl_(cl),
-      scene_path_(scene.source),
-      camera_(scene.camera),
-      light_records_(flatten_lights(scene.lights, scene.source)),
-      material_count_(scene.materials.size()),
-      geometry_(timed(&setup_times_.bake_ms, [&] { return bake_all(scene); })),
-      tracer_(cl,
-              timed(&setup_times_.trees_ms,
-                    [&] {
-                      auto accels = build_accels(geometry_, &tree_stats_);
-                      trees_built_ = std::chrono::steady_clock::now();  // the upload starts here
-                      return accels;
-                    }),
-              packet_width),
-      generate_(cl.program(), "generate_camera_rays"),
-      shade_(cl.program(), "shade_surface"),
-      accumulate_(cl.program(), "accumulate"),
-      resolve_(cl.program(), "resolve") {
-  const DevShading shading = flatten_shading(geometry_);
-  positions_.upload(cl_, shading.positions);
-  normals_.upload(cl_, shading.normals);
-  spheres_.upload(cl_, shading.spheres);
-  uvs_.upload(cl_, shading.uvs);
-  triangles_.upload(cl_, shading.triangles);
-  prim_material_.upload(cl_, shading.prim_material);
-  geometry_ = {};
-  materials_.upload(cl_, flatten_materials(scene.materials));
-  const DevTextureSet textures = flatten_textures(scene.textures);
-  textures_.upload(cl_, textures.descriptors);
-  texels_.upload(cl_, textures.texels);
-  lights_.upload(cl_, light_records_);
-  set_instances(scene.instances);
-  setup_times_.upload_ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - trees_built_).count();
-  if (tracer_.tlas().bounds.empty()) throw InputError(scene.source, "the scene has nothing to draw");
-} catch (const DeviceMemoryError& e) {
-  throw InputError(scene.source, std::string("the scene does not fit the device: ") + e.what());
-}
-
 struct Renderer::FrameWork {
   DevFrame frame{};
   size_t shadows_per_ray = 0;  // shadow rays one path ray may spawn
   size_t capacity = 0;         // rays per path queue
   size_t shadow_capacity = 0;  // rays in the shadow queue
   RenderStats stats;
+  std::vector<int64_t> sums;  // several devices: this one's pixel sums, to be added into the first's
   // Released however the frame ends. A deque: timed()'s pointer is written by the driver only
   // when the kernel is enqueued, after the sort kernels' own timed() calls (RayTracer::enqueue_*'s
   // EventSink) have added theirs; a vector's growth moved the element and PoCL wrote the event
@@ -137,7 +107,133 @@ struct Renderer::FrameWork {
   }
 };
 
-void Renderer::trace_depth(FrameWork& work, zk_u32 depth, zk_u32 count) {
+namespace {
+
+// A frame's camera rays, handed out in batches to the devices' threads.
+struct CameraRays {
+  size_t total = 0;                 // in the frame
+  std::atomic<size_t> next{0};      // the first not handed out yet
+  std::atomic<size_t> done{0};      // traced
+  std::atomic<bool> failed{false};  // a device failed: the others take no more batches
+  const std::function<void(double)>* progress = nullptr;
+  std::mutex progress_mutex;        // one progress call at a time
+
+  void traced(size_t n) {
+    const size_t d = done += n;
+    if (!progress || !*progress) return;
+    const std::lock_guard<std::mutex> lock(progress_mutex);
+    (*progress)(static_cast<double>(d) / static_cast<double>(total));
+  }
+};
+
+}  // namespace
+
+// One device's part of the renderer (docs/architecture.md, "Several devices"): its copy of
+// the scene (trees, shading data, lights), its ray queues and pixel sums, its kernels. The
+// members keep the names they had as the single-device Renderer's, so the stages read as
+// they did there.
+class Renderer::Device {
+ public:
+  Device(ClContext& cl, const std::vector<SubSceneAccel>& accels, int packet_width)
+      : cl_(cl),
+        tracer_(cl, accels, packet_width),
+        generate_(cl.program(), "generate_camera_rays"),
+        shade_(cl.program(), "shade_surface"),
+        accumulate_(cl.program(), "accumulate"),
+        resolve_(cl.program(), "resolve") {}
+
+  void upload_scene(const DevShading& shading, const std::vector<DevMaterial>& materials,
+                    const DevTextureSet& textures, const std::vector<DevLight>& lights) {
+    positions_.upload(cl_, shading.positions);
+    normals_.upload(cl_, shading.normals);
+    spheres_.upload(cl_, shading.spheres);
+    uvs_.upload(cl_, shading.uvs);
+    triangles_.upload(cl_, shading.triangles);
+    prim_material_.upload(cl_, shading.prim_material);
+    materials_.upload(cl_, materials);
+    textures_.upload(cl_, textures.descriptors);
+    texels_.upload(cl_, textures.texels);
+    lights_.upload(cl_, lights);
+  }
+
+  // Sizes the frame's queues from the memory budget (at most `batch_limit` camera rays a
+  // batch), uploads the pixel order and zeroes the sums when `clear_sums`.
+  void prepare(FrameWork& work, const std::vector<zk_u32>& pixel_order, size_t memory_budget, size_t batch_limit,
+               bool clear_sums);
+  // Takes batches of camera rays from `rays` and traces them until none is left.
+  void trace_batches(FrameWork& work, CameraRays& rays);
+  // Traces depth `depth`'s queue (count rays) and shades it chunk by chunk, each chunk's
+  // shadow rays traced and accumulated and its children traced (recursively) before the next.
+  void trace_depth(FrameWork& work, zk_u32 depth, zk_u32 count);
+
+  ClContext& cl_;
+  RayTracer tracer_;
+
+  // The scene's shading data.
+  ClBuffer<zk_f4> positions_, normals_, spheres_;
+  ClBuffer<Vec2> uvs_;
+  ClBuffer<glm::uvec4> triangles_;
+  ClBuffer<zk_u32> prim_material_;
+  ClBuffer<DevMaterial> materials_;
+  ClBuffer<DevTexture> textures_;
+  ClBuffer<float> texels_;
+  ClBuffer<DevLight> lights_;
+
+  // Per frame and per batch: a path queue per depth (its rays, their states and hits).
+  struct PathQueue {
+    ClBuffer<DevRay> rays;
+    ClBuffer<DevPathState> paths;
+    ClBuffer<DevHit> hits;
+  };
+  ClBuffer<zk_u32> pixel_order_;
+  std::vector<PathQueue> queues_;
+  ClBuffer<DevRay> shadow_rays_;
+  ClBuffer<DevShadowInfo> shadow_info_;
+  ClBuffer<zk_u32> occluded_;
+  ClBuffer<DevQueueCounters> counters_;  // what shade_surface wrote to the queues
+  ClBuffer<int64_t> sums_;
+  ClBuffer<zk_f4> image_;
+
+  Kernel generate_, shade_, accumulate_, resolve_;
+  RayTracer::Order secondary_order_ = RayTracer::Order::kAsGiven;  // the renderer's, set per frame
+};
+
+Renderer::Renderer(ClContext& cl, const Scene& scene, int packet_width)
+    : Renderer(std::vector<ClContext*>{&cl}, scene, packet_width) {}
+
+Renderer::Renderer(const std::vector<ClContext*>& devices, const Scene& scene, int packet_width) try
+    : scene_path_(scene.source),
+      camera_(scene.camera),
+      light_records_(flatten_lights(scene.lights, scene.source)),
+      material_count_(scene.materials.size()),
+      geometry_(timed(&setup_times_.bake_ms, [&] { return bake_all(scene); })) {
+  ZK_ASSERT(!devices.empty(), "a renderer needs a device");
+  std::chrono::steady_clock::time_point trees_built;
+  {
+    // The trees are built once; each device gets its own copy (released here, once uploaded).
+    const std::vector<SubSceneAccel> accels = timed(&setup_times_.trees_ms, [&] {
+      auto built = build_accels(geometry_, &tree_stats_);
+      trees_built = std::chrono::steady_clock::now();  // the upload starts here
+      return built;
+    });
+    for (ClContext* cl : devices) devices_.push_back(std::make_unique<Device>(*cl, accels, packet_width));
+  }
+  const DevShading shading = flatten_shading(geometry_);
+  geometry_ = {};
+  const std::vector<DevMaterial> materials = flatten_materials(scene.materials);
+  const DevTextureSet textures = flatten_textures(scene.textures);
+  for (const std::unique_ptr<Device>& d : devices_) d->upload_scene(shading, materials, textures, light_records_);
+  set_instances(scene.instances);
+  setup_times_.upload_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - trees_built).count();
+  if (tracer().tlas().bounds.empty()) throw InputError(scene.source, "the scene has nothing to draw");
+} catch (const DeviceMemoryError& e) {
+  throw InputError(scene.source, std::string("the scene does not fit the device: ") + e.what());
+}
+
+Renderer::~Renderer() = default;
+
+void Renderer::Device::trace_depth(FrameWork& work, zk_u32 depth, zk_u32 count) {
   PathQueue& queue = queues_[depth];
   PathQueue& next = queues_[depth + 1];
   const RayTracer::EventSink sort_event = [&work] { return work.timed(Stage::kReorderRays); };
@@ -182,7 +278,7 @@ void Renderer::set_lights(const std::vector<Light>& lights) {
       std::memcmp(records.data(), light_records_.data(), records.size() * sizeof(DevLight)) != 0)
     reset_accumulation();
   light_records_ = std::move(records);
-  lights_.upload(cl_, light_records_);
+  for (const std::unique_ptr<Device>& d : devices_) d->lights_.upload(d->cl_, light_records_);
 }
 
 RayTracer::UpdateTimes Renderer::set_instances(const std::vector<Instance>& instances) {
@@ -190,7 +286,7 @@ RayTracer::UpdateTimes Renderer::set_instances(const std::vector<Instance>& inst
   placed.reserve(instances.size() + 1);
   placed.push_back(InstancePlacement{});  // the static geometry, where it was baked
   for (const Instance& i : instances) {
-    if (i.sub_scene + 1 >= tracer_.sub_scene_count())
+    if (i.sub_scene + 1 >= tracer().sub_scene_count())
       throw Error("instance '" + i.name + "': sub-scene " + std::to_string(i.sub_scene) + " does not exist");
     if (i.material >= static_cast<int>(material_count_))
       throw Error("instance '" + i.name + "': material " + std::to_string(i.material) + " does not exist");
@@ -202,17 +298,24 @@ RayTracer::UpdateTimes Renderer::set_instances(const std::vector<Instance>& inst
   };
   if (!std::equal(placed.begin(), placed.end(), placements_.begin(), placements_.end(), same)) reset_accumulation();
   placements_ = placed;
-  const RayTracer::UpdateTimes times = tracer_.set_instances(placed);
+  RayTracer::UpdateTimes times;
+  for (const std::unique_ptr<Device>& d : devices_) {
+    const RayTracer::UpdateTimes t = d->tracer_.set_instances(placed);
+    times.tlas_ms += t.tlas_ms;
+    times.upload_ms += t.upload_ms;
+  }
   // Secondary rays leave surfaces this far: a scale-relative epsilon of the whole scene.
-  const Bounds3& b = tracer_.tlas().bounds;
+  const Bounds3& b = tracer().tlas().bounds;
   ray_epsilon_ = 1e-4f * std::max(1e-6f, b.empty() ? 0.0f : 0.5f * glm::length(b.extent()));
   return times;
 }
 
+const RayTracer& Renderer::tracer() const { return devices_.front()->tracer_; }
+
 DevFrame Renderer::image_frame(const RenderSettings& settings) const {
   DevFrame frame = flatten_frame(settings, pinhole_from(camera_, settings.width, settings.height),
                                  static_cast<zk_u32>(light_records_.size()),
-                                 static_cast<zk_u32>(tracer_.instances().size()), ray_epsilon_);
+                                 static_cast<zk_u32>(tracer().instances().size()), ray_epsilon_);
   frame.spp = frame.first_sample = frame.jitter = 0;
   return frame;
 }
@@ -247,29 +350,16 @@ std::vector<float> Renderer::accumulate(const RenderSettings& settings, RenderSt
   return rgb;
 }
 
-std::vector<float> Renderer::draw(const RenderSettings& settings, bool clear_sums, zk_u32 resolve_samples,
-                                  RenderStats* stats_out, const std::function<void(double)>& progress) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const int width = settings.width, height = settings.height;
-  ZK_ASSERT(width > 0 && height > 0 && settings.samples_per_pixel > 0 && settings.tile_size > 0, "render settings");
-  const size_t pixels = static_cast<size_t>(width) * height;
-  const size_t spp = static_cast<size_t>(settings.samples_per_pixel);
-  if (pixels * spp >= (size_t(1) << 32)) throw Error("an image of " + std::to_string(pixels) + " pixels × " +
-                                                     std::to_string(spp) + " samples is more rays than one frame numbers");
-
-  const DevFrame frame = flatten_frame(settings, pinhole_from(camera_, width, height),
-                                       static_cast<zk_u32>(light_records_.size()),
-                                       static_cast<zk_u32>(tracer_.instances().size()), ray_epsilon_);
-
-  // Shadow rays a path ray may spawn: one per point light, its samples per area light.
-  FrameWork work;
-  work.frame = frame;
-  for (const DevLight& l : light_records_) work.shadows_per_ray += zk_light_shadow_rays(l, frame.area_samples);
+void Renderer::Device::prepare(FrameWork& work, const std::vector<zk_u32>& pixel_order, size_t memory_budget,
+                               size_t batch_limit, bool clear_sums) {
+  const DevFrame& frame = work.frame;
+  const size_t pixels = pixel_order.size();
+  const size_t spp = frame.spp;
   // Every depth's path queue holds Q rays; a chunk shaded at once fills at most the next
   // queue and the shadow queue (Q × shadow rays per ray). Q from the memory budget.
-  const size_t budget = memory_budget_ > 0 ? memory_budget_
-                                           : std::min<size_t>(cl_.device().global_mem_bytes / 4,
-                                                              cl_.device().max_alloc_bytes);
+  const size_t budget = memory_budget > 0 ? memory_budget
+                                          : std::min<size_t>(cl_.device().global_mem_bytes / 4,
+                                                             cl_.device().max_alloc_bytes);
   const size_t depths = frame.max_depth + 1;
   const size_t fixed_bytes = 3 * pixels * sizeof(int64_t) + pixels * (sizeof(zk_u32) + sizeof(zk_f4)) +
                              sizeof(DevQueueCounters) + sizeof(DevRay) + sizeof(DevPathState) + sizeof(DevHit);
@@ -280,12 +370,15 @@ std::vector<float> Renderer::draw(const RenderSettings& settings, bool clear_sum
   capacity = capacity / spp * spp;  // camera batches of whole pixels
   if (capacity < std::max(spp, most_children))
     throw Error("a device memory budget of " + std::to_string(budget) + " bytes holds no batch of " +
-                std::to_string(width) + "×" + std::to_string(height) + " at " + std::to_string(spp) +
+                std::to_string(frame.width) + "×" + std::to_string(frame.height) + " at " + std::to_string(spp) +
                 " samples per pixel and depth " + std::to_string(frame.max_depth) + " (" + cl_.device().name + ")");
+  // Shared batches (several devices) smaller still, but never below one chunk's needs.
+  if (batch_limit < capacity)
+    capacity = std::max(batch_limit / spp * spp, (std::max(spp, most_children) + spp - 1) / spp * spp);
   work.capacity = capacity;
   work.shadow_capacity = std::max<size_t>(1, capacity * work.shadows_per_ray);
 
-  pixel_order_.upload(cl_, tile_order(width, height, settings.tile_size));
+  pixel_order_.upload(cl_, pixel_order);
   counters_.reserve(cl_, 1);
   sums_.reserve(cl_, 3 * pixels);
   image_.reserve(cl_, pixels);
@@ -307,24 +400,134 @@ std::vector<float> Renderer::draw(const RenderSettings& settings, bool clear_sum
     ZK_CL_CHECK(clEnqueueFillBuffer(cl_.queue(), sums_.mem(), &zero64, sizeof zero64, 0, 3 * pixels * sizeof(int64_t),
                                     0, nullptr, nullptr));
   }
+}
 
-  const size_t total = pixels * spp;
-  for (size_t first = 0; first < total; first += capacity) {
-    const zk_u32 n = static_cast<zk_u32>(std::min(capacity, total - first));
+void Renderer::Device::trace_batches(FrameWork& work, CameraRays& rays) {
+  const DevFrame& frame = work.frame;
+  const size_t spp = frame.spp;
+  const size_t capacity = work.capacity;
+  // Each batch is whole pixels (capacity is a multiple of spp): so is every batch's start.
+  while (!rays.failed) {
+    const size_t first = rays.next.fetch_add(capacity);
+    if (first >= rays.total) break;
+    const zk_u32 n = static_cast<zk_u32>(std::min(capacity, rays.total - first));
     generate_.set_args(pixel_order_, static_cast<zk_u32>(first / spp), n, frame, queues_[0].rays, queues_[0].paths);
     generate_.run(cl_, n, 64, work.timed(Stage::kGenerateCameraRays));
     work.stats.camera_rays += n;
     trace_depth(work, 0, n);
     ++work.stats.batches;
-    if (progress) progress(static_cast<double>(first + n) / static_cast<double>(total));
+    rays.traced(n);
   }
-  resolve_.set_args(static_cast<zk_u32>(pixels), resolve_samples, sums_, image_);
-  resolve_.run(cl_, pixels, 64, work.timed(Stage::kResolve));
-  const std::vector<zk_f4> image = image_.download(cl_);
+}
 
-  RenderStats& stats = work.stats;
-  for (const auto& [stage, e] : work.events)
-    if (e) stats.stage_ms[static_cast<int>(stage)] += event_ms(e.get());
+std::vector<float> Renderer::draw(const RenderSettings& settings, bool clear_sums, zk_u32 resolve_samples,
+                                  RenderStats* stats_out, const std::function<void(double)>& progress) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const int width = settings.width, height = settings.height;
+  ZK_ASSERT(width > 0 && height > 0 && settings.samples_per_pixel > 0 && settings.tile_size > 0, "render settings");
+  const size_t pixels = static_cast<size_t>(width) * height;
+  const size_t spp = static_cast<size_t>(settings.samples_per_pixel);
+  if (pixels * spp >= (size_t(1) << 32)) throw Error("an image of " + std::to_string(pixels) + " pixels × " +
+                                                     std::to_string(spp) + " samples is more rays than one frame numbers");
+
+  const DevFrame frame = flatten_frame(settings, pinhole_from(camera_, width, height),
+                                       static_cast<zk_u32>(light_records_.size()),
+                                       static_cast<zk_u32>(tracer().instances().size()), ray_epsilon_);
+
+  // Shadow rays a path ray may spawn: one per point light, its samples per area light.
+  const size_t device_count = devices_.size();
+  std::vector<FrameWork> works(device_count);
+  for (FrameWork& work : works) {
+    work.frame = frame;
+    for (const DevLight& l : light_records_) work.shadows_per_ray += zk_light_shadow_rays(l, frame.area_samples);
+  }
+  const std::vector<zk_u32> pixel_order = tile_order(width, height, settings.tile_size);
+  CameraRays rays;
+  rays.total = pixels * spp;
+  rays.progress = &progress;
+  const size_t batch_limit =
+      device_count > 1 ? std::max(kMinSharedBatchRays, rays.total / (kBatchesPerDevice * device_count)) : SIZE_MAX;
+
+  // Device i's share of the frame. The first device's sums hold the frame's so far (kept
+  // under progressive refinement); the others' start from zero every frame and are handed
+  // back at its end, to be added into the first's.
+  auto share = [&](size_t i) {
+    Device& d = *devices_[i];
+    FrameWork& work = works[i];
+    d.secondary_order_ = secondary_order_;
+    d.prepare(work, pixel_order, memory_budget_, batch_limit, clear_sums || i > 0);
+    d.trace_batches(work, rays);
+    if (i > 0 && work.stats.batches > 0) work.sums = d.sums_.download(d.cl_);
+  };
+  if (device_count == 1) {
+    share(0);
+  } else {
+    // One host thread per device; the first error stops the others from taking batches and
+    // is thrown once every thread has ended.
+    std::exception_ptr error;
+    std::mutex error_mutex;
+    auto guarded = [&](size_t i) {
+      try {
+        share(i);
+      } catch (...) {
+        rays.failed = true;
+        const std::lock_guard<std::mutex> lock(error_mutex);
+        if (!error) error = std::current_exception();
+      }
+    };
+    std::vector<std::thread> threads;
+    try {
+      for (size_t i = 1; i < device_count; ++i) threads.emplace_back(guarded, i);
+    } catch (...) {  // no thread to be had: stop those that started
+      rays.failed = true;
+      for (std::thread& t : threads) t.join();
+      throw;
+    }
+    guarded(0);
+    for (std::thread& t : threads) t.join();
+    if (error) std::rethrow_exception(error);
+    // Integer sums: adding the devices' parts in any order gives what one device would hold.
+    Device& first = *devices_.front();
+    std::vector<int64_t> sums;
+    for (FrameWork& work : works) {
+      if (work.sums.empty()) continue;
+      if (sums.empty()) sums = first.sums_.download(first.cl_);
+      // Unsigned addition wraps as the devices' 64-bit atomics do.
+      for (size_t j = 0; j < sums.size(); ++j)
+        sums[j] = static_cast<int64_t>(static_cast<uint64_t>(sums[j]) + static_cast<uint64_t>(work.sums[j]));
+      work.sums = {};
+    }
+    if (!sums.empty()) first.sums_.upload(first.cl_, sums);
+  }
+  Device& d = *devices_.front();
+  d.resolve_.set_args(static_cast<zk_u32>(pixels), resolve_samples, d.sums_, d.image_);
+  d.resolve_.run(d.cl_, pixels, 64, works.front().timed(Stage::kResolve));
+  const std::vector<zk_f4> image = d.image_.download(d.cl_);
+
+  RenderStats stats;
+  for (size_t i = 0; i < device_count; ++i) {
+    RenderStats& s = works[i].stats;
+    for (const auto& [stage, e] : works[i].events)
+      if (e) s.stage_ms[static_cast<int>(stage)] += event_ms(e.get());
+    DeviceShare part;
+    part.name = devices_[i]->cl_.device().name;
+    part.index = devices_[i]->cl_.device().index;
+    part.batches = s.batches;
+    part.camera_rays = s.camera_rays;
+    for (int k = 0; k < kStageCount; ++k) {
+      stats.stage_ms[k] += s.stage_ms[k];
+      part.device_ms += s.stage_ms[k];
+    }
+    stats.camera_rays += s.camera_rays;
+    stats.secondary_rays += s.secondary_rays;
+    stats.shadow_rays += s.shadow_rays;
+    stats.max_depth_reached = std::max(stats.max_depth_reached, s.max_depth_reached);
+    stats.batches += s.batches;
+    stats.shade_chunks += s.shade_chunks;
+    stats.queue_bytes = std::max(stats.queue_bytes, s.queue_bytes);
+    stats.queue_capacity = std::max(stats.queue_capacity, s.queue_capacity);
+    stats.devices.push_back(part);
+  }
   std::vector<float> rgb(3 * pixels);
   for (size_t i = 0; i < pixels; ++i) rgb[3 * i] = image[i].x, rgb[3 * i + 1] = image[i].y, rgb[3 * i + 2] = image[i].z;
   stats.total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

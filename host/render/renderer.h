@@ -6,6 +6,13 @@
 //   RenderStats stats;
 //   std::vector<float> rgb = renderer.render(scene.settings, &stats);
 //
+// Several devices (docs/architecture.md, "Several devices") share a frame: each holds its
+// own copy of the scene and pulls batches of camera rays from one queue; the image is the one
+// a single device of the same kind gives, bit for bit.
+//
+//   ClContexts devices(select_devices("0,1"));
+//   Renderer renderer(devices.get(), scene);
+//
 // Progressive refinement (docs/architecture.md, "Determinism"): accumulate()
 // instead of render() adds the frame's samples to those of the frames before it while
 // nothing that changes the image changed, and returns the mean of them all.
@@ -20,6 +27,7 @@
 #include <array>
 #include <chrono>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -42,15 +50,26 @@ enum class Stage {
 constexpr int kStageCount = 7;
 const char* stage_name(Stage s);
 
+// One device's part of a frame.
+struct DeviceShare {
+  std::string name;         // DeviceInfo::name
+  int index = -1;           // DeviceInfo::index (its place in list_devices())
+  int batches = 0;          // batches of camera rays it took
+  size_t camera_rays = 0;   // the camera rays in them
+  double device_ms = 0.0;   // its stages' device time
+};
+
 struct RenderStats {
-  std::array<double, kStageCount> stage_ms{};  // device time per stage (profiling events)
+  std::array<double, kStageCount> stage_ms{};  // device time per stage (profiling events), summed over the devices
   size_t camera_rays = 0, secondary_rays = 0, shadow_rays = 0;
   int max_depth_reached = 0;
   int batches = 0;
   int shade_chunks = 0;                        // shade_surface launches (queue chunks)
+  // Several devices: the most on one device.
   size_t queue_bytes = 0;                      // device memory of this frame's ray queues and sums
   size_t queue_capacity = 0;                   // rays per path queue (and camera rays per batch)
   double total_ms = 0.0;                       // wall time of render()
+  std::vector<DeviceShare> devices;            // each device's share, in the renderer's order
 };
 
 class Renderer {
@@ -59,9 +78,16 @@ class Renderer {
   // places the scene's instances. packet_width: rays per work item in the traversal
   // kernels (0: the device's default, see ClContext); the image does not depend on it.
   Renderer(ClContext& cl, const Scene& scene, int packet_width = 0);
+  // The same on several devices (at least one; the first resolves the image): the trees are
+  // built once and every device gets its own copy of them and of the shading data.
+  // packet_width 0 gives each device its own default.
+  Renderer(const std::vector<ClContext*>& devices, const Scene& scene, int packet_width = 0);
+  ~Renderer();
+  size_t device_count() const { return devices_.size(); }
 
   // Moving content, every frame: the scene's instances where they are now (the same
-  // sub-scenes as at construction; the static geometry stays put). Rebuilds the top level.
+  // sub-scenes as at construction; the static geometry stays put). Rebuilds the top level
+  // (on each device: the times returned are their sum).
   // What they are given restarts the accumulation (below) only when it differs from what the
   // renderer had (the camera: seen by the next accumulate()), so a caller may call them every
   // frame with the same values.
@@ -71,8 +97,9 @@ class Renderer {
 
   // Linear RGB, rows top to bottom, width × height of `settings`: samples first_sample …
   // first_sample + samples_per_pixel − 1 of every pixel, their mean. `progress`, when given,
-  // is called after every batch with the fraction of camera rays done. Restarts the
-  // accumulation (it reuses its pixel sums).
+  // is called after every batch with the fraction of camera rays done (with several devices,
+  // from their threads, one call at a time). Restarts the accumulation (it reuses its pixel
+  // sums). An error on any device is the frame's error, thrown here once every device stopped.
   std::vector<float> render(const RenderSettings& settings, RenderStats* stats = nullptr,
                             const std::function<void(double)>& progress = {});
 
@@ -102,9 +129,9 @@ class Renderer {
   };
   const SetupTimes& setup_times() const { return setup_times_; }
 
-  // Device memory a frame's queues may take (0: the default, a quarter of the device's
-  // memory and at most its largest allocation). A frame never needs more: camera rays come
-  // in batches, and each depth's queue is shaded in chunks whose children fit the next one.
+  // Device memory a frame's queues may take on each device (0: the default, a quarter of the
+  // device's memory and at most its largest allocation). A frame never needs more: camera rays
+  // come in batches, and each depth's queue is shaded in chunks whose children fit the next one.
   void set_memory_budget(size_t bytes) { memory_budget_ = bytes; }
 
   // Whether reflected/refracted and shadow queues are sorted on the device before they are
@@ -112,64 +139,36 @@ class Renderer {
   void set_ray_order(RayTracer::Order secondary) { secondary_order_ = secondary; }
 
  private:
-  ClContext& cl_;
+  // One device's copy of the scene, its ray queues, pixel sums and kernels (renderer.cpp).
+  class Device;
+  struct FrameWork;
   std::string scene_path_;  // the scene's file, for messages
   Camera camera_;
   std::vector<DevLight> light_records_;
   std::vector<InstancePlacement> placements_;  // as last given to set_instances
   size_t material_count_ = 0;
-  SetupTimes setup_times_;  // before geometry_ and tracer_: their initializers fill it
-  std::chrono::steady_clock::time_point trees_built_;
+  SetupTimes setup_times_;  // before geometry_: its initializer fills it
   std::vector<SceneGeometry> geometry_;  // static, then each sub-scene (released once uploaded)
   std::vector<KdBuildStats> tree_stats_;
-  RayTracer tracer_;
+  std::vector<std::unique_ptr<Device>> devices_;  // the first resolves the image
   float ray_epsilon_ = 0.0f;
 
-  // The scene's shading data.
-  ClBuffer<zk_f4> positions_, normals_, spheres_;
-  ClBuffer<Vec2> uvs_;
-  ClBuffer<glm::uvec4> triangles_;
-  ClBuffer<zk_u32> prim_material_;
-  ClBuffer<DevMaterial> materials_;
-  ClBuffer<DevTexture> textures_;
-  ClBuffer<float> texels_;
-  ClBuffer<DevLight> lights_;
-
-  // Per frame and per batch: a path queue per depth (its rays, their states and hits).
-  struct PathQueue {
-    ClBuffer<DevRay> rays;
-    ClBuffer<DevPathState> paths;
-    ClBuffer<DevHit> hits;
-  };
-  struct FrameWork;
-  ClBuffer<zk_u32> pixel_order_;
-  std::vector<PathQueue> queues_;
-  ClBuffer<DevRay> shadow_rays_;
-  ClBuffer<DevShadowInfo> shadow_info_;
-  ClBuffer<zk_u32> occluded_;
-  ClBuffer<DevQueueCounters> counters_;  // what shade_surface wrote to the queues
-  ClBuffer<int64_t> sums_;
-  ClBuffer<zk_f4> image_;
-
-  Kernel generate_, shade_, accumulate_, resolve_;
   size_t memory_budget_ = 0;
   RayTracer::Order secondary_order_ = RayTracer::Order::kAsGiven;
 
-  // Progressive refinement: the samples per pixel in sums_ and the frame they were drawn
-  // with (its spp, first_sample and jitter zeroed): another frame means another image.
+  // Progressive refinement: the samples per pixel in the pixel sums and the frame they were
+  // drawn with (its spp, first_sample and jitter zeroed): another frame means another image.
   zk_u32 accumulated_ = 0;
   DevFrame accumulated_frame_{};
 
+  // The first device's tracer: the top level and the instances, the same on every device.
+  const RayTracer& tracer() const;
   // The frame as accumulate() compares it: everything the stages see but how samples are drawn.
   DevFrame image_frame(const RenderSettings& settings) const;
-  // Draws samples settings.first_sample … of every pixel into sums_ (zeroed first when
-  // `clear_sums`) and resolves them as `resolve_samples` samples per pixel.
+  // Draws samples settings.first_sample … of every pixel into the pixel sums (zeroed first
+  // when `clear_sums`) and resolves them as `resolve_samples` samples per pixel.
   std::vector<float> draw(const RenderSettings& settings, bool clear_sums, zk_u32 resolve_samples,
                           RenderStats* stats, const std::function<void(double)>& progress);
-
-  // Traces depth `depth`'s queue (count rays) and shades it chunk by chunk, each chunk's
-  // shadow rays traced and accumulated and its children traced (recursively) before the next.
-  void trace_depth(FrameWork& work, zk_u32 depth, zk_u32 count);
 };
 
 }  // namespace zrak

@@ -234,3 +234,39 @@ zrak_cli_failure("render --root: an OBJ's MTL file outside the root" "mtl_outsid
   ${ZRAK_BIN} render ${BAD}/rooted/mtl_outside.obj --root ${BAD}/rooted -o ${BAD}/x.png --size 8)
 zrak_cli_run("render without --root: the same OBJ reads its MTL" "zrak render: .*mtl_outside\\.obj"
   ${ZRAK_BIN} render ${BAD}/rooted/mtl_outside.obj -o ${BAD}/x.png --size 8)
+
+# One frame on two devices (issue 12; docs/architecture.md, "Several devices"): PoCL lists one
+# CPU device per word of POCL_DEVICES. The images equal the one-device images; a bad list is
+# one message; what takes one device says so.
+set(ZRAK_TWO_DEVICES_ENV "ZRAK_CACHE_DIR=${CMAKE_BINARY_DIR}/test-kernel-cache;POCL_DEVICES=pthread pthread")
+add_test(NAME "cli: render --device 0,1: the one-device images, shares printed" COMMAND bash
+  ${CMAKE_CURRENT_SOURCE_DIR}/multi_device_test.sh ${ZRAK_BIN} $<TARGET_FILE:zrak-terrain>
+  ${PROJECT_SOURCE_DIR}/scenes/showcase/showcase.json ${PROJECT_SOURCE_DIR}/scenes/characters/dwarf/dwarf1.ms3d
+  ${CMAKE_CURRENT_BINARY_DIR}/multi-device)
+set_tests_properties("cli: render --device 0,1: the one-device images, shares printed" PROPERTIES
+  ENVIRONMENT "${ZRAK_TWO_DEVICES_ENV}")
+zrak_cli_failure("render --device 0,7: no device 7" "--device '0,7': no device with index 7; found:"
+  ${ZRAK_BIN} render ${BAD}/one_triangle.obj -o ${BAD}/x.png --size 8 --device 0,7)
+zrak_cli_failure("render --device 0,0: a device named twice" "--device '0,0': device 0 \\(.*\\) is named twice; found:"
+  ${ZRAK_BIN} render ${BAD}/one_triangle.obj -o ${BAD}/x.png --size 8 --device 0,0)
+zrak_cli_failure("render --device 0,: an empty item" "--device '0,': an empty item in the list"
+  ${ZRAK_BIN} render ${BAD}/one_triangle.obj -o ${BAD}/x.png --size 8 --device 0,)
+zrak_cli_failure("trace --device 0,1: one device" "--device '0,1': this runs on one device"
+  ${ZRAK_BIN} trace --mesh ${BAD}/one_triangle.obj --rays ${BAD}/no_rays.bin --out ${BAD}/hits.bin --device 0,1)
+zrak_cli_failure("bench --mesh --device all: one device" "--device 'all': this runs on one device"
+  ${ZRAK_BIN} bench --mesh ${BAD}/one_triangle.obj --size 8 --device all)
+zrak_cli_failure("render --preview --device 0,1: one device" "--preview runs on one device"
+  ${ZRAK_BIN} render ${BAD}/one_triangle.obj -o ${BAD}/x.png --size 8 --preview --device 0,1)
+zrak_cli_failure("ZRAK_DEVICE=0,0: a device named twice" "ZRAK_DEVICE '0,0': device 0 \\(.*\\) is named twice"
+  ${ZRAK_BIN} render ${BAD}/one_triangle.obj -o ${BAD}/x.png --size 8)
+foreach(name "render --device 0,7: no device 7" "render --device 0,0: a device named twice"
+    "render --device 0,: an empty item" "trace --device 0,1: one device" "bench --mesh --device all: one device"
+    "render --preview --device 0,1: one device")
+  set_tests_properties("cli: ${name}" PROPERTIES ENVIRONMENT "${ZRAK_TWO_DEVICES_ENV}")
+endforeach()
+set_tests_properties("cli: ZRAK_DEVICE=0,0: a device named twice" PROPERTIES
+  ENVIRONMENT "${ZRAK_TWO_DEVICES_ENV};ZRAK_DEVICE=0,0")
+zrak_cli_script("bench --scene --device 0,1: the stage table and the tiles per device" bench_scene_test.sh
+  ${ZRAK_BIN} ${PROJECT_SOURCE_DIR}/scenes/cornell_spheres.json 16,24 2 0,1)
+set_tests_properties("cli: bench --scene --device 0,1: the stage table and the tiles per device" PROPERTIES
+  ENVIRONMENT "${ZRAK_TWO_DEVICES_ENV}")

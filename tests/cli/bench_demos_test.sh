@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # bench_demos_test.sh ZRAK DIR DEMO SIZES: `zrak bench --demos --demo DEMO --sizes SIZES
 # --frames 1 --runs 1 --out DIR` (tools/zrak/bench_demos.cpp), then its files opened:
-# - DIR/demos_fps.csv: the header demo,mode,size,tile,fps_median,fps_min,fps_max,thesis_fps,ratio;
+# - DIR/demos_fps.csv: the header demo,mode,size,tile,fps_median,fps_min,fps_max,thesis_fps,ratio,device_shares;
 #   one row per measured case, in order: each size × every tile 8 … 1024 no larger than it
 #   (point light), then 512² × tiles 8 … 512 with the area light and with 4x AA; each FPS a
 #   positive finite number with min ≤ median ≤ max (one run: all three equal); thesis_fps
 #   the figure of tools/zrak/thesis-fps.csv for that cell (its "anti-aliasing" is zrak's
 #   "point light + 4x AA"), ratio fps_median / thesis_fps, both empty where the thesis has none;
+#   device_shares the device's part of the camera rays: 100.0 (one device);
 # - DIR/demos_fps.png: a PNG of 420 × 320 pixels per demo, a real picture (not one colour);
 # - the printed table: one row per CSV row, in its order, with its figures ('-' for empty);
 #   the thesis's machine (i7-920) said once.
@@ -27,7 +28,7 @@ grep -q "^written: $csv, $png$" <<<"$out" || fail "no 'written: $csv, $png' line
 [ "$(grep -c "i7-920, 4 cores / 8 threads" <<<"$out")" = 1 ] || fail "the thesis's machine is not said once"
 grep -q "^zrak FPS: zrak on " <<<"$out" || fail "no 'zrak FPS: zrak on DEVICE' line"
 
-expect_csv_header "$csv" "demo,mode,size,tile,fps_median,fps_min,fps_max,thesis_fps,ratio"
+expect_csv_header "$csv" "demo,mode,size,tile,fps_median,fps_min,fps_max,thesis_fps,ratio,device_shares"
 # The rows the code promises, in its order.
 expected=$(awk -v sizes="$sizes" -v demo="$demo" 'BEGIN {
   n = split(sizes, s, ",")
@@ -43,7 +44,8 @@ $expected"
 awk -F, '
   FNR == NR { if ($0 !~ /^#/ && $1 != "demo") fig[$1, $2, $3, $4] = $5; next }
   FNR > 1 {
-  if (NF != 9) { print "FAIL: " NF " columns: " $0; exit 1 }
+  if (NF != 10) { print "FAIL: " NF " columns: " $0; exit 1 }
+  if ($10 != "100.0") { print "FAIL: one device, yet its share is \"" $10 "\": " $0; exit 1 }
   for (i = 5; i <= 7; i++)
     if ($i !~ /^[0-9]+\.[0-9][0-9][0-9]$/ || !($i + 0 > 0)) { print "FAIL: FPS \"" $i "\" is not positive: " $0; exit 1 }
   if (!($6 + 0 <= $5 + 0 && $5 + 0 <= $7 + 0)) { print "FAIL: not min <= median <= max: " $0; exit 1 }

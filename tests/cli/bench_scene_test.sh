@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# bench_scene_test.sh ZRAK SCENE SIZES DEPTH: `zrak bench --scene SCENE --sizes SIZES --depth
-# DEPTH --runs 1` (tools/zrak/bench_scene.cpp) on a scene with an area light, its blocks
+# bench_scene_test.sh ZRAK SCENE SIZES DEPTH [DEVICES]: `zrak bench --scene SCENE --sizes SIZES
+# --depth DEPTH --runs 1 [--device DEVICES]` (tools/zrak/bench_scene.cpp) on a scene with an area light, its blocks
 # parsed: per configuration (point light; area light, 16 samples; point light, 4x
 # anti-aliasing) and size, in that order, one block
 #   S×S, CONFIG, depth D: frame F ms (R FPS), M Mrays/s over the frame (N rays)
@@ -9,16 +9,25 @@
 # resolve = S² pixels, shade = closest (every path ray is shaded), accumulate = any (every
 # shadow ray is accumulated), N = closest + any, closest ≥ camera rays, every stage's
 # Mrays/s positive (so its device time is), shares adding up to 100 %; the area light casts
-# more shadow rays than the point light at the same size.
+# more shadow rays than the point light at the same size. With DEVICES (a list, e.g. 0,1) the
+# frames are shared: each block ends with one line
+#   tiles: device 0 (NAME) P% in N batches, T ms; device 1 (NAME) …
+# naming as many devices as the list, whose shares add up to 100 %.
 set -uo pipefail
 source "$(dirname "$0")/lib.sh"
-zrak=$1; scene=$2; sizes=$3; depth=$4
+zrak=$1; scene=$2; sizes=$3; depth=$4; devices=${5:-}
+device_args=()
+expect_devices=1
+if [ -n "$devices" ]; then
+  device_args=(--device "$devices")
+  expect_devices=$(awk -F, '{ print NF }' <<<"$devices")
+fi
 
-out=$("$zrak" bench --scene "$scene" --sizes "$sizes" --depth "$depth" --runs 1 2>&1) ||
+out=$("$zrak" bench --scene "$scene" --sizes "$sizes" --depth "$depth" --runs 1 "${device_args[@]}" 2>&1) ||
   fail "zrak bench --scene exited $?: $out"
 echo "$out"
 
-awk -v sizes="$sizes" -v depth="$depth" '
+awk -v sizes="$sizes" -v depth="$depth" -v devices="$expect_devices" '
   function bad(msg) { print "FAIL: " msg; failed = 1; exit 1 }
   function num(x) { return x ~ /^[0-9]*\.?[0-9]+([eE][-+]?[0-9]+)?$/ }
   function near(a, b, rel, abs_) { d = a - b; if (d < 0) d = -d; return d <= abs_ + rel * (b < 0 ? -b : b) }
@@ -32,6 +41,7 @@ awk -v sizes="$sizes" -v depth="$depth" '
     if (rays["intersect_closest"] < rays["generate_camera_rays"]) bad(block ": fewer closest-hit rays than camera rays")
     if (rays["intersect_closest"] + rays["intersect_any"] != total_rays) bad(block ": " total_rays " rays in all, the stages add up to " rays["intersect_closest"] + rays["intersect_any"])
     if (!near(share, 100, 0, 0.5)) bad(block ": the shares add up to " share "%")
+    if (devices > 1 && tiles != 1) bad(block ": " tiles " tiles lines, expected one")
     shadow[config, size] = rays["intersect_any"]
     blocks++; open_block = 0
   }
@@ -54,7 +64,7 @@ awk -v sizes="$sizes" -v depth="$depth" '
     if (!near(mrays, total_rays / frame_ms / 1000, 0.03, 0.011)) bad(mrays " Mrays/s is not " total_rays " rays / " frame_ms " ms: " $0)
     spp = config ~ /4x anti-aliasing/ ? 4 : 1
     order[++headers] = config "@" size
-    stages = 0; share = 0; delete rays; open_block = 1; expect_table_head = 1
+    stages = 0; share = 0; tiles = 0; delete rays; open_block = 1; expect_table_head = 1
     next
   }
   open_block && expect_table_head {
@@ -69,6 +79,18 @@ awk -v sizes="$sizes" -v depth="$depth" '
     if (NF != 6 || !num($2) || $3 !~ /^±[0-9.]+%$/ || $4 !~ /^[0-9]+$/ || !num($5) || $6 !~ /^[0-9.]+%$/) bad("stage row: " $0)
     if (!($5 > 0)) bad(block ": " $1 " has no device time (Mrays/s " $5 ")")
     rays[$1] = $4 + 0; share += substr($6, 1, length($6) - 1)
+    next
+  }
+  open_block && devices > 1 && /^  tiles: / {
+    n = split(substr($0, 10), part, "; ")
+    if (n != devices) bad(block ": " n " devices in the tiles line, expected " devices ": " $0)
+    percent = 0
+    for (i = 1; i <= n; i++) {
+      if (part[i] !~ /^device [0-9]+ \([^)]*\) [0-9.]+% in [0-9]+ batch(es)?, [0-9.]+ ms$/) bad("a share: " part[i])
+      p = part[i]; sub(/.*\) /, "", p); percent += p + 0
+    }
+    if (!near(percent, 100, 0, 0.2)) bad(block ": the shares of the devices add up to " percent "%")
+    tiles++
     next
   }
   /^\(/ { bad("a configuration skipped: " $0) }

@@ -20,15 +20,15 @@ namespace zrak::cli {
 int run_render_animation(const RenderOptions& o) {
   AnimatedScene a = load_animated_scene(o.input);
   const RenderSettings settings = settings_for(a.scene, o);
-  ClContext cl(select_device(o.device));
-  Renderer renderer(cl, a.scene);
+  const ClContexts devices(select_devices(o.device));
+  Renderer renderer(devices.get(), a.scene);
   std::vector<float> rgb;
   if (o.frames.empty()) {  // --time T, or an AFF scene at 0 s
     check_writable_path(o.out);
     const FrameTimes f = render_frame(a, renderer, settings, 0, o.time, &rgb);
     write_image(o.out, settings.width, settings.height, rgb);
     std::printf("zrak render: %s at %.3f s → %s, %dx%d on %s: update %.2f ms, render %.1f ms\n", o.input.c_str(),
-                o.time, o.out.c_str(), settings.width, settings.height, cl.device().name.c_str(), f.update_ms(),
+                o.time, o.out.c_str(), settings.width, settings.height, devices.names().c_str(), f.update_ms(),
                 f.render_ms);
     return 0;
   }
@@ -38,7 +38,7 @@ int run_render_animation(const RenderOptions& o) {
   check_writable_path(frame_path(o.out, range.first));
   std::printf("zrak render: %s, frames %d:%d of %d (%.3f … %.3f s), %dx%d on %s\n", o.input.c_str(), range.first,
               range.last, a.frame_count, a.frame_time(range.first), a.frame_time(range.last), settings.width,
-              settings.height, cl.device().name.c_str());
+              settings.height, devices.names().c_str());
   std::vector<FrameTimes> frames;
   const auto t0 = Clock::now();
   for (int f = range.first; f <= range.last; ++f) {

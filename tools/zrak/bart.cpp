@@ -57,9 +57,9 @@ int run_bart(const BartOptions& o) {
     check_writable_path(frame_path(pattern, range.first));
   }
   if (!o.csv.empty()) check_writable_path(o.csv);
-  ClContext cl(select_device(o.device));
+  const ClContexts devices(select_devices(o.device));
   const auto t_setup = Clock::now();
-  Renderer renderer(cl, a.scene);
+  Renderer renderer(devices.get(), a.scene);
   const double setup_ms = ms_since(t_setup);
   size_t triangles = 0;
   for (const KdBuildStats& s : renderer.tree_stats()) triangles += s.primitives;
@@ -67,7 +67,7 @@ int run_bart(const BartOptions& o) {
               "on %s\n  load %.0f ms, setup (every sub-scene's kd-tree, upload) %.0f ms\n",
               o.input.c_str(), a.scene.sub_scenes.size(), a.scene.instances.size(), triangles, range.first,
               range.last, a.frame_count, settings.width, settings.height, settings.max_depth,
-              cl.device().name.c_str(), load_ms, setup_ms);
+              devices.names().c_str(), load_ms, setup_ms);
   std::vector<FrameTimes> frames;
   std::vector<float> rgb;
   double total_ms = 0.0;  // the animation as BART times it: every frame in order, no file writes

@@ -3,7 +3,8 @@
 // point light, and at 512² with an area light and with anti-aliasing. A frame is what the
 // interactive demo does each frame: the demo's update, the top level rebuilt and uploaded,
 // the frame rendered. Printed, written as CSV and drawn as a PNG chart beside the thesis's
-// own figures (tools/zrak/thesis-fps.csv, embedded), with the ratio zrak/thesis.
+// own figures (tools/zrak/thesis-fps.csv, embedded), with the ratio zrak/thesis. On several
+// devices (--device all|0,1) each case also says how the camera rays (the tiles) were shared.
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -24,6 +25,7 @@
 #include "host/render/renderer.h"
 #include "tools/zrak/bench.h"
 #include "tools/zrak/bench_stats.h"
+#include "tools/zrak/device_shares.h"
 #include "tools/zrak/progress.h"
 #include "tools/zrak/thesis_fps.h"
 
@@ -61,6 +63,7 @@ struct Measurement {
   int size = 0, tile = 0;
   Summary fps;
   std::optional<double> thesis;  // the thesis's FPS for this cell; none where it left it blank
+  std::vector<DeviceShare> shares;  // each device's part of the frames' camera rays
 };
 
 // "2.14": about three significant digits, as format_summary() gives zrak's figures.
@@ -90,9 +93,11 @@ std::vector<Light> lights_for(const std::vector<Light>& lights, Mode mode, float
   return out;
 }
 
-// Frames per second over `frames` frames after one warm-up frame, `runs` times.
+// Frames per second over `frames` frames after one warm-up frame, `runs` times; each
+// device's part of the camera rays added to *shares.
 Summary measure_fps(demo::Demo& d, AnimatedScene& a, Renderer& renderer, const RenderSettings& s,
-                    const std::vector<Light>& lights, int frames, int runs, double* t) {
+                    const std::vector<Light>& lights, int frames, int runs, double* t,
+                    std::vector<DeviceShare>* shares) {
   renderer.set_lights(lights);
   auto frame = [&] {
     *t += 1.0 / 30.0;
@@ -101,7 +106,9 @@ Summary measure_fps(demo::Demo& d, AnimatedScene& a, Renderer& renderer, const R
     d.update(*t, input, a);
     renderer.set_instances(a.scene.instances);
     renderer.set_camera(a.scene.camera);
-    renderer.render(s);
+    RenderStats stats;
+    renderer.render(s, &stats);
+    cli::add_shares(*shares, stats.devices);
   };
   return measure(runs, [&] {
     const auto t0 = Clock::now();
@@ -110,10 +117,11 @@ Summary measure_fps(demo::Demo& d, AnimatedScene& a, Renderer& renderer, const R
   });
 }
 
-void bench_demo(ClContext& cl, const std::string& name, const DemoBenchOptions& o, std::vector<Measurement>* out) {
+void bench_demo(const ClContexts& devices, const std::string& name, const DemoBenchOptions& o,
+                std::vector<Measurement>* out) {
   std::unique_ptr<demo::Demo> d = demo::make_demo(name);
   AnimatedScene a = d->build();
-  Renderer renderer(cl, a.scene);
+  Renderer renderer(devices.get(), a.scene);
   size_t primitives = 0;
   for (const KdBuildStats& st : renderer.tree_stats()) primitives += st.primitives;
   std::printf("\n%s: %s — %zu primitives in %zu sub-scenes, %zu instances, depth %d\n", name.c_str(),
@@ -143,37 +151,46 @@ void bench_demo(ClContext& cl, const std::string& name, const DemoBenchOptions& 
       cli::show_progress(static_cast<double>(++done) / total, name);
       if (tile > c.size) continue;  // one tile covers the image already
       s.tile_size = tile;
-      out->push_back({name, c.mode, c.size, tile, measure_fps(*d, a, renderer, s, lights, o.frames, o.runs, &t),
-                      thesis_fps_table().find(name, thesis_mode(c.mode), c.size, tile)});
+      std::vector<DeviceShare> shares;
+      const Summary fps = measure_fps(*d, a, renderer, s, lights, o.frames, o.runs, &t, &shares);
+      out->push_back({name, c.mode, c.size, tile, fps, thesis_fps_table().find(name, thesis_mode(c.mode), c.size, tile),
+                      shares});
     }
   }
 }
 
 // One row per measured case, in the CSV's order, zrak's figure beside the thesis's. (The
 // thesis's tables have a row per tile size and a column per case; three figures a case would
-// not fit a terminal.)
-void print_tables(const std::vector<Measurement>& m, const std::vector<std::string>& demos, const DemoBenchOptions& o) {
+// not fit a terminal.) On several devices a last column: each one's percentage of the camera
+// rays, in --device order.
+void print_tables(const std::vector<Measurement>& m, const std::vector<std::string>& demos, const DemoBenchOptions& o,
+                  size_t device_count) {
   for (const std::string& demo : demos) {
     std::printf("\n%s — FPS (zrak: median of %d runs of %d frames; ±: every run within that of the median)\n",
                 demo.c_str(), o.runs, o.frames);
     // One width less for "zrak FPS": its cells' '±' is two bytes that printf counts as two.
-    std::printf("  %-19s %5s %5s %11s %11s %12s\n", "mode", "size", "tile", "zrak FPS", "thesis FPS", "zrak/thesis");
+    std::printf("  %-19s %5s %5s %11s %11s %12s%s\n", "mode", "size", "tile", "zrak FPS", "thesis FPS", "zrak/thesis",
+                device_count > 1 ? "  tiles per device %" : "");
     for (const Measurement& x : m) {
       if (x.demo != demo) continue;
-      std::printf("  %-19s %5d %5d %12s %11s %12s\n", mode_label(x.mode), x.size, x.tile,
+      std::printf("  %-19s %5d %5d %12s %11s %12s%s\n", mode_label(x.mode), x.size, x.tile,
                   format_summary(x.fps).c_str(), x.thesis ? format("%g", *x.thesis).c_str() : "-",
-                  x.thesis ? format_ratio(x.fps.median / *x.thesis).c_str() : "-");
+                  x.thesis ? format_ratio(x.fps.median / *x.thesis).c_str() : "-",
+                  device_count > 1 ? ("  " + cli::share_percentages(x.shares)).c_str() : "");
     }
   }
 }
 
 void write_csv(const std::string& path, const std::vector<Measurement>& m) {
-  // thesis_fps and ratio (zrak's median / the thesis's figure) are empty where the thesis has no figure.
-  std::string text = "demo,mode,size,tile,fps_median,fps_min,fps_max,thesis_fps,ratio\n";
+  // thesis_fps and ratio (zrak's median / the thesis's figure) are empty where the thesis has no
+  // figure; device_shares: each device's percentage of the camera rays, '/' between them
+  // ("100.0" on one device).
+  std::string text = "demo,mode,size,tile,fps_median,fps_min,fps_max,thesis_fps,ratio,device_shares\n";
   for (const Measurement& x : m)
-    text += format("%s,%s,%d,%d,%.3f,%.3f,%.3f,%s,%s\n", x.demo.c_str(), mode_label(x.mode), x.size, x.tile,
+    text += format("%s,%s,%d,%d,%.3f,%.3f,%.3f,%s,%s,%s\n", x.demo.c_str(), mode_label(x.mode), x.size, x.tile,
                    x.fps.median, x.fps.min, x.fps.max, x.thesis ? format("%g", *x.thesis).c_str() : "",
-                   x.thesis ? format("%.3f", x.fps.median / *x.thesis).c_str() : "");
+                   x.thesis ? format("%.3f", x.fps.median / *x.thesis).c_str() : "",
+                   cli::share_percentages(x.shares).c_str());
   write_file_atomic(path, text.data(), text.size());
 }
 
@@ -315,18 +332,20 @@ int run_bench_demos(const DemoBenchOptions& o) {
   check_writable_path(csv);
   check_writable_path(png);
   thesis_fps_table();  // a malformed embedded table fails now, not after minutes of measuring
-  ClContext cl(select_device(o.device));
-  std::printf("zrak bench --demos on %s (%s, %u compute units)\n", cl.device().name.c_str(),
-              cl.device().platform_name.c_str(), cl.device().compute_units);
+  const ClContexts devices(select_devices(o.device));
+  unsigned compute_units = 0;
+  for (const ClContext* cl : devices.get()) compute_units += cl->device().compute_units;
+  std::printf("zrak bench --demos on %s (%s, %u compute units)\n", devices.names().c_str(),
+              devices.front().device().platform_name.c_str(), compute_units);
   std::vector<Measurement> m;
-  for (const std::string& name : demos) bench_demo(cl, name, o, &m);
+  for (const std::string& name : demos) bench_demo(devices, name, o, &m);
   // Said once: the two columns come from different machines and different programs.
   std::printf("\nthesis FPS: the 2010 thesis's tables (its section 8.4.1), its CPU ray tracer on an %s;\n"
               "zrak FPS: zrak on %s. zrak/thesis above 1: zrak is faster; '-': the thesis has no figure there.\n"
               "The thesis gives neither its area-light nor its anti-aliasing sample count; zrak takes a light's own\n"
               "(else 16) and 4 samples per pixel.\n",
-              kThesisMachine, cl.device().name.c_str());
-  print_tables(m, demos, o);
+              kThesisMachine, devices.names().c_str());
+  print_tables(m, demos, o, devices.size());
   write_csv(csv, m);
   write_chart(png, m, demos, o);
   std::printf("\nwritten: %s, %s\n", csv.c_str(), png.c_str());

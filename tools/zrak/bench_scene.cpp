@@ -13,6 +13,7 @@
 #include "host/scene/scene_file.h"
 #include "tools/zrak/bench.h"
 #include "tools/zrak/bench_stats.h"
+#include "tools/zrak/device_shares.h"
 
 namespace zrak {
 namespace {
@@ -63,9 +64,10 @@ size_t stage_rays(Stage s, const RenderStats& st, size_t pixels) {
   return 0;
 }
 
-void bench_config(ClContext& cl, const Scene& base, const Config& c, int size, const SceneBenchOptions& o) {
+void bench_config(const ClContexts& devices, const Scene& base, const Config& c, int size,
+                  const SceneBenchOptions& o) {
   const Scene scene = with_lights_of(base, c);
-  Renderer renderer(cl, scene);
+  Renderer renderer(devices.get(), scene);
   renderer.set_ray_order(o.sort ? RayTracer::Order::kSorted : RayTracer::Order::kAsGiven);
   RenderSettings s = scene.settings;
   s.width = s.height = size;
@@ -74,8 +76,10 @@ void bench_config(ClContext& cl, const Scene& base, const Config& c, int size, c
   s.max_depth = o.depth;
   RenderStats stats;
   std::array<std::vector<double>, kStageCount> stage_runs;
+  std::vector<DeviceShare> shares;  // over the timed runs and the warm-up
   const Summary frame = measure(o.runs, [&] {
     renderer.render(s, &stats);
+    cli::add_shares(shares, stats.devices);
     for (int i = 0; i < kStageCount; ++i) stage_runs[i].push_back(stats.stage_ms[i]);
     return stats.total_ms;
   });
@@ -101,6 +105,7 @@ void bench_config(ClContext& cl, const Scene& base, const Config& c, int size, c
                 per_stage[i].median > 0 ? n / per_stage[i].median * 1e-3 : 0.0,
                 device_total > 0 ? 100.0 * per_stage[i].median / device_total : 0.0);
   }
+  if (shares.size() > 1) std::printf("  tiles: %s\n", cli::describe_shares(shares).c_str());
 }
 
 }  // namespace
@@ -110,15 +115,15 @@ int run_bench_scene(const SceneBenchOptions& o) {
   // "demo:NAME": a demo's scene (demos/common/demo.h) as it stands at time 0.
   const Scene scene = o.scene.rfind("demo:", 0) == 0 ? demo::make_demo(o.scene.substr(5))->build().scene
                                                      : load_scene(o.scene);
-  ClContext cl(select_device(o.device));
+  const ClContexts devices(select_devices(o.device));
   std::printf("zrak bench --scene %s on %s (%s), median of %d runs after a warm-up\n", o.scene.c_str(),
-              cl.device().name.c_str(), cl.device().platform_name.c_str(), o.runs);
+              devices.names().c_str(), devices.front().device().platform_name.c_str(), o.runs);
   for (const Config& c : kConfigs) {
     if (!c.point_lights && !has_area_light(scene)) {
       std::printf("\n(%s: the scene has no area light)\n", c.label);
       continue;
     }
-    for (const int size : o.sizes) bench_config(cl, scene, c, size, o);
+    for (const int size : o.sizes) bench_config(devices, scene, c, size, o);
   }
   return 0;
 }

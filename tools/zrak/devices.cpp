@@ -21,8 +21,10 @@ int run_devices() {
     std::printf("     %u compute units, %.1f GiB memory, max allocation %.1f GiB\n", d.compute_units,
                 static_cast<double>(d.global_mem_bytes) / (1 << 30), static_cast<double>(d.max_alloc_bytes) / (1 << 30));
   }
-  const DeviceInfo chosen = select_device("");
-  std::cout << "default: " << chosen.index << " (--device N|substring or ZRAK_DEVICE to choose)\n";
+  // ZRAK_DEVICE may name several (all, 0,1): the default is then all of them.
+  std::string chosen;
+  for (const DeviceInfo& d : select_devices("")) chosen += (chosen.empty() ? "" : ",") + std::to_string(d.index);
+  std::cout << "default: " << chosen << " (--device N|substring|all|N,M or ZRAK_DEVICE to choose)\n";
   return 0;
 }
 

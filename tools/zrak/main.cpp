@@ -55,7 +55,9 @@ int main(int argc, char** argv) {
   CLI::Option* frames_opt = render_cmd->add_option("--frames", render.frames,
       "Animated scenes: render frames A:B (or all) to -o DIR/frame_%04d.png");
   time_opt->excludes(frames_opt);
-  render_cmd->add_option("--device", render.device, "Device index or name substring (default: ZRAK_DEVICE, then the first GPU)");
+  render_cmd->add_option("--device", render.device,
+                         "Device index or name substring, or several that share the frame: all, or a list such as 0,1 "
+                         "(default: ZRAK_DEVICE, then the first GPU; --preview takes one)");
   render_cmd->add_option("--root", render.root,
                          "Read only files inside DIR: includes, models, textures elsewhere are refused (for scenes "
                          "from strangers)");
@@ -69,7 +71,8 @@ int main(int argc, char** argv) {
   bart_cmd->add_option("--out", bart.out_dir, "Write every frame as DIR/frame_NNNN.png");
   bart_cmd->add_option("--csv", bart.csv, "Write per-frame times to this CSV file");
   bart_cmd->add_flag("--rebuild", bart.rebuild, "Also time one flat kd-tree rebuilt per frame (for comparison)");
-  bart_cmd->add_option("--device", bart.device, "Device index or name substring");
+  bart_cmd->add_option("--device", bart.device,
+                       "Device index or name substring, or several that share each frame: all, 0,1");
   bart_cmd->add_option("--root", bart.root, "Read only files inside DIR (includes and textures elsewhere are refused)");
 
   zrak::cli::TraceOptions trace;
@@ -78,7 +81,7 @@ int main(int argc, char** argv) {
   trace_cmd->add_option("--rays", trace.rays, "RAYS.bin: 8 float32 per ray: ox oy oz tmin dx dy dz tmax")->required();
   trace_cmd->add_option("--out", trace.out, "HITS.bin: t, id, u, v per ray (or uint32 0/1 with --any)")->required();
   trace_cmd->add_flag("--any", trace.any, "Occlusion only: one uint32 per ray, 1 = hit in [tmin, tmax]");
-  trace_cmd->add_option("--device", trace.device, "Device index or name substring");
+  trace_cmd->add_option("--device", trace.device, "Device index or name substring (one device: a list is an error)");
 
   zrak::BenchOptions bench;
   CLI::App* bench_cmd = app.add_subcommand("bench", "Build time and Mrays/s, beside Embree");
@@ -100,7 +103,9 @@ int main(int argc, char** argv) {
   bench_cmd->add_option("--size", bench.size, "Image side in pixels (primary rays = size²)");
   bench_cmd->add_flag("--embree", bench.embree, "Also measure Embree 3 on the same rays");
   bench_cmd->add_option("--runs", bench.runs, "Timed runs per figure (median reported)");
-  bench_cmd->add_option("--device", bench.device, "Device index or name substring");
+  bench_cmd->add_option("--device", bench.device,
+                        "Device index or name substring; with --scene or --demos also several that share each frame "
+                        "(all, 0,1), with --mesh one");
   bench_cmd->add_option("--kd-intersect-cost", bench.kd.intersect_cost,
                         "With --mesh: the SAH's cost of a primitive test (a node step costs 1)")
       ->check(kFinite & CLI::PositiveNumber);

@@ -11,6 +11,7 @@
 #include "host/render/renderer.h"
 #include "host/scene/scene_file.h"
 #include "tools/zrak/commands.h"
+#include "tools/zrak/device_shares.h"
 #include "tools/zrak/progress.h"
 
 namespace zrak::cli {
@@ -43,12 +44,14 @@ int run_render(const RenderOptions& o) {
   const auto t0 = Clock::now();
   const Scene scene = load_scene(o.input);
   const auto t1 = Clock::now();
-  ClContext cl(select_device(o.device));
+  const ClContexts devices(select_devices(o.device));
   const auto t_device = Clock::now();
 
   const RenderSettings settings = settings_for(scene, o);
 
   if (o.preview) {
+    if (devices.size() > 1) throw Error("--preview runs on one device: give --device one index or name");
+    ClContext& cl = devices.front();
     const PreviewImage image = render_preview(cl, scene, settings.width, settings.height);
     write_image(o.out, image.width, image.height, image.rgb);
     std::printf("zrak render --preview: %s → %s, %dx%d, %zu of %zu rays hit, trace %.2f ms\n", o.input.c_str(),
@@ -56,9 +59,9 @@ int run_render(const RenderOptions& o) {
     return 0;
   }
 
-  cl.program();  // the kernels, from the cache when they were built before
+  for (ClContext* cl : devices.get()) cl->program();  // the kernels, from the cache when they were built before
   const auto t_kernels = Clock::now();
-  Renderer renderer(cl, scene);
+  Renderer renderer(devices.get(), scene);
   const auto t2 = Clock::now();
   RenderStats stats;
   const std::vector<float> rgb = renderer.render(settings, &stats, [](double done) { show_progress(done); });
@@ -71,7 +74,7 @@ int run_render(const RenderOptions& o) {
   }();
   const size_t rays = stats.camera_rays + stats.secondary_rays + stats.shadow_rays;
   std::printf("zrak render: %s → %s, %dx%d, %d spp, on %s\n", o.input.c_str(), o.out.c_str(), settings.width,
-              settings.height, settings.samples_per_pixel, cl.device().name.c_str());
+              settings.height, settings.samples_per_pixel, devices.names().c_str());
   const Renderer::SetupTimes& setup = renderer.setup_times();
   std::printf("  load %.1f ms, device %.1f ms, kernels %.1f ms, setup %.1f ms (bake %.1f, kd-trees %.1f, upload %.1f), "
               "frame %.1f ms in %d batch%s, %d shading chunk%s\n",
@@ -79,6 +82,7 @@ int run_render(const RenderOptions& o) {
               setup.bake_ms, setup.trees_ms, setup.upload_ms,
               stats.total_ms, stats.batches, stats.batches == 1 ? "" : "es",
               stats.shade_chunks, stats.shade_chunks == 1 ? "" : "s");
+  if (stats.devices.size() > 1) std::printf("  tiles: %s\n", describe_shares(stats.devices).c_str());
   {
     size_t prims = 0, refs = 0, nodes = 0;
     double build_ms = 0;
