@@ -32,15 +32,42 @@ target_link_libraries(zrak_cl_tests PRIVATE zrak_demos)
 target_include_directories(zrak_cl_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(zrak_cl_tests PRIVATE ${ZRAK_TEST_DEFS})
 # Tests share one kernel cache in the build tree (the first test compiles, the rest load).
-catch_discover_tests(zrak_cl_tests TEST_PREFIX "cl: " EXTRA_ARGS --warn NoTests
+# The [multi] tests need two devices: below.
+catch_discover_tests(zrak_cl_tests TEST_PREFIX "cl: " EXTRA_ARGS --warn NoTests TEST_SPEC "~[multi]"
   PROPERTIES ENVIRONMENT "ZRAK_CACHE_DIR=${CMAKE_BINARY_DIR}/test-kernel-cache")
+# One frame on two devices of one kind (tests/cl/multi_device_test.cpp): PoCL lists a CPU
+# device per entry of POCL_DEVICES, so CPU-only CI has two. (The second variable in
+# ENVIRONMENT_MODIFICATION: see "cl width 1:" below.)
+catch_discover_tests(zrak_cl_tests TEST_PREFIX "cl two devices: " EXTRA_ARGS --warn NoTests
+  TEST_SPEC "[multi]~[oclgrind]"
+  PROPERTIES ENVIRONMENT "ZRAK_CACHE_DIR=${CMAKE_BINARY_DIR}/test-kernel-cache"
+  ENVIRONMENT_MODIFICATION "POCL_DEVICES=set:pthread pthread")
+# Devices of unlike arithmetic: Oclgrind (tools/install-deps.sh installs it; missing, the
+# test fails saying so) beside the system's drivers, through an ICD list in the build tree.
+find_file(ZRAK_OCLGRIND_ICD liboclgrind-rt-icd.so PATHS /usr/lib/oclgrind /usr/lib/x86_64-linux-gnu/oclgrind
+  NO_DEFAULT_PATH)
+if(NOT ZRAK_OCLGRIND_ICD)
+  set(ZRAK_OCLGRIND_ICD /usr/lib/oclgrind/liboclgrind-rt-icd.so)
+endif()
+set(ZRAK_OCLGRIND_ICD_DIR ${CMAKE_BINARY_DIR}/oclgrind-icd)
+file(WRITE ${ZRAK_OCLGRIND_ICD_DIR}/oclgrind.icd "${ZRAK_OCLGRIND_ICD}\n")
+file(GLOB ZRAK_SYSTEM_ICDS /etc/OpenCL/vendors/*.icd)
+if(ZRAK_SYSTEM_ICDS)
+  file(COPY ${ZRAK_SYSTEM_ICDS} DESTINATION ${ZRAK_OCLGRIND_ICD_DIR})
+endif()
+catch_discover_tests(zrak_cl_tests TEST_PREFIX "cl oclgrind: " EXTRA_ARGS --warn NoTests TEST_SPEC "[oclgrind]"
+  PROPERTIES ENVIRONMENT "ZRAK_CACHE_DIR=${CMAKE_BINARY_DIR}/test-kernel-cache"
+  ENVIRONMENT_MODIFICATION "OCL_ICD_VENDORS=set:${ZRAK_OCLGRIND_ICD_DIR}")
 # The renderer's and the ray queries' tests once more at packet width 1: the one-ray
 # traversal GPUs take (CPUs take 16-ray packets by default, so the tests above would not
 # see a fault in it). traversal_test and animated_scene_test cover widths 1, 8 and 16
-# themselves.
+# themselves. The second variable goes in ENVIRONMENT_MODIFICATION: catch_discover_tests
+# splits a value holding two, "A=1;B=2", into an ENVIRONMENT of A=1 and a stray property
+# named B=2 (these once ran at the default width so).
 catch_discover_tests(zrak_cl_tests TEST_PREFIX "cl width 1: " EXTRA_ARGS --warn NoTests
   TEST_SPEC "renderer:*,instances:*,demos:*,preview:*,camera:*,[embree]"
-  PROPERTIES ENVIRONMENT "ZRAK_CACHE_DIR=${CMAKE_BINARY_DIR}/test-kernel-cache;ZRAK_PACKET_WIDTH=1")
+  PROPERTIES ENVIRONMENT "ZRAK_CACHE_DIR=${CMAKE_BINARY_DIR}/test-kernel-cache"
+  ENVIRONMENT_MODIFICATION "ZRAK_PACKET_WIDTH=set:1")
 
 # The CLI as a user runs it: bad input gives one message and a non-zero exit.
 add_subdirectory(cli)

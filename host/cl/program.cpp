@@ -94,6 +94,10 @@ std::string kernel_build_options(const DeviceInfo& device, int packet_width, int
   if (device.correctly_rounded_divide) options += " -cl-fp32-correctly-rounded-divide-sqrt";
   // The pixel sums' atomics: 64-bit where the device has them, else 32-bit pairs.
   options += device.use_int64_atomics() ? " -DZK_INT64_ATOMICS=1" : " -DZK_INT64_ATOMICS=0";
+  // Oclgrind 21.10 (a simulator, useful beside PoCL as a device of another kind) cannot run
+  // what its own compiler optimises: "Undefined external function:
+  // llvm.experimental.noalias.scope.decl" when the kernels are created.
+  if (device.is_simulator()) options += " -cl-opt-disable";
   return options;
 }
 

@@ -30,8 +30,10 @@ int run_devices() {
                   d.use_int64_atomics() ? "64-bit atomics" : "32-bit atomic pairs (no 64-bit atomics)");
     }
   }
-  const DeviceInfo chosen = select_device("");
-  std::cout << "default: " << chosen.index << " (--device N|substring or ZRAK_DEVICE to choose)\n";
+  // ZRAK_DEVICE may name several (all, 0,1): the default is then all of them.
+  std::string chosen;
+  for (const DeviceInfo& d : select_devices("")) chosen += (chosen.empty() ? "" : ",") + std::to_string(d.index);
+  std::cout << "default: " << chosen << " (--device N|substring|all|N,M or ZRAK_DEVICE to choose)\n";
   return 0;
 }
 
