@@ -72,7 +72,10 @@ class LineIndexer {
       } else if (c == ' ' || c == '\t' || c == '\r') {
         ++i_;
       } else if (c == '/' && peek(1) == '/') {
-        while (i_ < t_.size() && t_[i_] != '\n') ++i_;
+        // As nlohmann reads it: a line comment ends at \n, \r or \0 (the \0 with it). Reading it
+        // to \n alone once put this walk out of step with the parse and into an endless loop.
+        while (i_ < t_.size() && t_[i_] != '\n' && t_[i_] != '\r' && t_[i_] != '\0') ++i_;
+        if (i_ < t_.size() && t_[i_] == '\0') ++i_;
       } else if (c == '/' && peek(1) == '*') {
         i_ += 2;
         while (i_ < t_.size() && !(t_[i_] == '*' && peek(1) == '/')) line_ += t_[i_++] == '\n';
@@ -166,6 +169,12 @@ class LineIndexer {
       const size_t start = i_;
       while (i_ < t_.size() && std::string(",]}/ \t\r\n").find(t_[i_]) == std::string::npos) ++i_;
       const std::string token = t_.substr(start, i_ - start);
+      // Every value moves the walk on; one that does not means the walk and nlohmann's parse
+      // read the text differently: an error, never a loop.
+      if (token.empty())
+        throw InputError(doc_.path, line_, (path.empty() ? std::string("the file") : path) +
+                                               ": cannot follow the file's structure here (unexpected " +
+                                               quote_excerpt(std::string(1, peek())) + ")");
       if (!token.empty() && (token[0] == '-' || (token[0] >= '0' && token[0] <= '9')) &&
           !std::isfinite(std::strtod(token.c_str(), nullptr)))
         fail_at(doc_, path, "the number " + token + " is out of range (it would be infinite)");
