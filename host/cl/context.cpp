@@ -183,41 +183,6 @@ std::vector<DeviceInfo> list_devices() {
   return out;
 }
 
-DeviceInfo select_device(const std::string& spec_arg) {
-  const std::vector<DeviceInfo> devices = list_devices();
-  std::string spec = spec_arg;
-  std::string origin = "--device";
-  if (spec.empty()) {
-    if (const char* env = std::getenv("ZRAK_DEVICE"); env != nullptr && *env != '\0') {
-      spec = env;
-      origin = "ZRAK_DEVICE";
-    }
-  }
-  if (spec.empty()) {
-    // A GPU, else the first device; a simulator (Oclgrind, if registered with the loader)
-    // calls itself a GPU but runs ~10⁵ times slower: only when asked for, or alone.
-    for (const DeviceInfo& d : devices)
-      if ((d.type & CL_DEVICE_TYPE_GPU) && !d.is_simulator()) return d;
-    for (const DeviceInfo& d : devices)
-      if (!d.is_simulator()) return d;
-    return devices.front();
-  }
-  // A list would otherwise be read as a name that nothing contains: say what is wrong.
-  if (is_device_list(spec))
-    throw Error(origin + " '" + spec + "': this runs on one device (several share a frame in zrak render, bart, "
-                "bench --scene, bench --demos and the demos); give one index or name");
-  const bool numeric = std::all_of(spec.begin(), spec.end(), [](unsigned char c) { return std::isdigit(c); });
-  if (numeric) {
-    const long i = std::strtol(spec.c_str(), nullptr, 10);
-    if (i >= 0 && i < static_cast<long>(devices.size())) return devices[static_cast<size_t>(i)];
-    throw Error(origin + " " + spec + ": no device with that index; found:" + list_for_message(devices));
-  }
-  const std::string needle = lower(spec);
-  for (const DeviceInfo& d : devices)
-    if (lower(d.platform_name + " " + d.name + " " + d.vendor).find(needle) != std::string::npos) return d;
-  throw Error(origin + " '" + spec + "': no device name contains it; found:" + list_for_message(devices));
-}
-
 namespace {
 
 std::string trimmed(const std::string& s) {
@@ -243,6 +208,33 @@ DeviceInfo find_listed_device(const std::vector<DeviceInfo>& devices, const std:
 }
 
 }  // namespace
+
+DeviceInfo select_device(const std::string& spec_arg) {
+  const std::vector<DeviceInfo> devices = list_devices();
+  std::string spec = spec_arg;
+  std::string origin = "--device";
+  if (spec.empty()) {
+    if (const char* env = std::getenv("ZRAK_DEVICE"); env != nullptr && *env != '\0') {
+      spec = env;
+      origin = "ZRAK_DEVICE";
+    }
+  }
+  if (spec.empty()) {
+    // A GPU, else the first device; a simulator (Oclgrind, if registered with the loader)
+    // calls itself a GPU but runs ~10⁵ times slower: only when asked for, or alone.
+    for (const DeviceInfo& d : devices)
+      if ((d.type & CL_DEVICE_TYPE_GPU) && !d.is_simulator()) return d;
+    for (const DeviceInfo& d : devices)
+      if (!d.is_simulator()) return d;
+    return devices.front();
+  }
+  // A list would otherwise be read as a name that nothing contains: say what is wrong.
+  if (is_device_list(spec))
+    throw Error(origin + " '" + spec + "': this runs on one device (several share a frame in zrak render, bart, "
+                "bench --scene, bench --demos and the demos); give one index or name");
+  return find_listed_device(devices, spec, origin + " '" + spec + "'");
+}
+
 
 bool is_device_list(const std::string& spec) {
   return lower(trimmed(spec)) == "all" || spec.find(',') != std::string::npos;

@@ -22,9 +22,9 @@ zrak_cli_failure("trace: rays file of the wrong size" "odd_size_rays\\.bin: size
   ${ZRAK_BIN} trace --mesh ${BAD}/one_triangle.obj --rays ${BAD}/odd_size_rays.bin --out ${BAD}/hits.bin)
 zrak_cli_failure("render: bad size" "--size 'ten' is not WxH"
   ${ZRAK_BIN} render ${BAD}/one_triangle.obj -o ${BAD}/x.png --size ten)
-zrak_cli_failure("trace: no such device" "no device name contains it; found:"
+zrak_cli_failure("trace: no such device" "--device 'no-such-device-xyz': no device name contains 'no-such-device-xyz'; found:"
   ${ZRAK_BIN} trace --mesh ${BAD}/one_triangle.obj --rays ${BAD}/no_rays.bin --out ${BAD}/hits.bin --device no-such-device-xyz)
-zrak_cli_failure("trace: device index out of range" "no device with that index; found:"
+zrak_cli_failure("trace: device index out of range" "--device '99': no device with index 99; found:"
   ${ZRAK_BIN} trace --mesh ${BAD}/one_triangle.obj --rays ${BAD}/no_rays.bin --out ${BAD}/hits.bin --device 99)
 
 add_test(NAME "cli: trace round trip" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/trace_roundtrip.sh
