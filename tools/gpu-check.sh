@@ -136,6 +136,11 @@ bundle() {
   # The programs, and every shared library they load but glibc's. libstdc++ and libgcc_s
   # come too: the target's may be older than the ones they were built against.
   cp "${binary[zrak]}" "${binary[zrak-import]}" "${binary[zrak_cl_tests]}" "$clinfo" "$stage/bin/" || die "copying the programs"
+  # Without their symbol tables and debug information: a build with it (RelWithDebInfo, the
+  # sanitizers' build) would not fit the 60 MiB, and the run needs none of it.
+  if command -v strip >/dev/null; then
+    for bin in "$stage"/bin/*; do strip --strip-unneeded "$bin" || die "stripping $bin"; done
+  fi
   local -A libs=()
   for bin in "$stage"/bin/*; do
     while read -r name path; do
