@@ -207,18 +207,23 @@ DeviceInfo find_listed_device(const std::vector<DeviceInfo>& devices, const std:
   throw Error(context + ": no device name contains '" + item + "'; found:" + list_for_message(devices));
 }
 
+// The device spec given, else ZRAK_DEVICE's; *origin names where it came from for messages.
+std::string device_spec(const std::string& given, std::string* origin) {
+  *origin = "--device";
+  if (given.empty())
+    if (const char* env = std::getenv("ZRAK_DEVICE"); env != nullptr && *env != '\0') {
+      *origin = "ZRAK_DEVICE";
+      return env;
+    }
+  return given;
+}
+
 }  // namespace
 
 DeviceInfo select_device(const std::string& spec_arg) {
   const std::vector<DeviceInfo> devices = list_devices();
-  std::string spec = spec_arg;
-  std::string origin = "--device";
-  if (spec.empty()) {
-    if (const char* env = std::getenv("ZRAK_DEVICE"); env != nullptr && *env != '\0') {
-      spec = env;
-      origin = "ZRAK_DEVICE";
-    }
-  }
+  std::string origin;
+  const std::string spec = device_spec(spec_arg, &origin);
   if (spec.empty()) {
     // A GPU, else the first device; a simulator (Oclgrind, if registered with the loader)
     // calls itself a GPU but runs ~10⁵ times slower: only when asked for, or alone.
@@ -235,20 +240,13 @@ DeviceInfo select_device(const std::string& spec_arg) {
   return find_listed_device(devices, spec, origin + " '" + spec + "'");
 }
 
-
 bool is_device_list(const std::string& spec) {
   return lower(trimmed(spec)) == "all" || spec.find(',') != std::string::npos;
 }
 
 std::vector<DeviceInfo> select_devices(const std::string& spec_arg) {
-  std::string spec = spec_arg;
-  std::string origin = "--device";
-  if (spec.empty()) {
-    if (const char* env = std::getenv("ZRAK_DEVICE"); env != nullptr && *env != '\0') {
-      spec = env;
-      origin = "ZRAK_DEVICE";
-    }
-  }
+  std::string origin;
+  const std::string spec = device_spec(spec_arg, &origin);
   if (!is_device_list(spec)) return {select_device(spec_arg)};
   const std::vector<DeviceInfo> devices = list_devices();
   if (lower(trimmed(spec)) == "all") return devices;
