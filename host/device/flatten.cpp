@@ -42,6 +42,7 @@ DevMaterialParam flatten_param(const MaterialParam& p) {
   d.value = {p.constant.x, p.constant.y, p.constant.z, 0.0f};
   d.uv = {p.uv_scale.x, p.uv_scale.y, p.uv_offset.x, p.uv_offset.y};
   d.texture = p.texture < 0 ? ZK_NO_TEXTURE : static_cast<zk_u32>(p.texture);
+  d.rotation = p.uv_rotation;
   return d;
 }
 }  // namespace
@@ -49,10 +50,19 @@ DevMaterialParam flatten_param(const MaterialParam& p) {
 std::vector<DevMaterial> flatten_materials(const std::vector<Material>& materials) {
   std::vector<DevMaterial> out;
   out.reserve(materials.size());
-  for (const Material& m : materials)
-    out.push_back({flatten_param(m.color), flatten_param(m.kd), flatten_param(m.ks), flatten_param(m.shininess),
-                   flatten_param(m.kr), flatten_param(m.gloss), flatten_param(m.kt), flatten_param(m.ior),
-                   flatten_param(m.absorption)});
+  for (const Material& m : materials) {
+    DevMaterial d{};
+    d.color = flatten_param(m.color), d.kd = flatten_param(m.kd), d.ks = flatten_param(m.ks);
+    d.shininess = flatten_param(m.shininess), d.kr = flatten_param(m.kr), d.gloss = flatten_param(m.gloss);
+    d.kt = flatten_param(m.kt), d.ior = flatten_param(m.ior), d.absorption = flatten_param(m.absorption);
+    d.emission = flatten_param(m.emission), d.occlusion = flatten_param(m.occlusion);
+    d.normal_map = flatten_param(m.normal_map), d.alpha = flatten_param(m.alpha);
+    d.alpha_mode = m.alpha_mode == AlphaMode::kMask ? ZK_ALPHA_MASK
+                   : m.alpha_mode == AlphaMode::kBlend ? ZK_ALPHA_BLEND
+                                                        : ZK_ALPHA_OPAQUE;
+    d.alpha_cutoff = m.alpha_cutoff;
+    out.push_back(d);
+  }
   return out;
 }
 

@@ -35,10 +35,14 @@ struct MaterialParam {
   Vec3 constant{0.0f};
   int texture = -1;  // index into Scene::textures; -1: none
   Vec2 uv_scale{1.0f}, uv_offset{0.0f};
+  float uv_rotation = 0.0f;  // radians (glTF's KHR_texture_transform); 0 everywhere else
 
-  static MaterialParam value(float v) { return {Vec3(v), -1, Vec2(1.0f), Vec2(0.0f)}; }
-  static MaterialParam rgb(const Vec3& c) { return {c, -1, Vec2(1.0f), Vec2(0.0f)}; }
+  static MaterialParam value(float v) { return {Vec3(v), -1, Vec2(1.0f), Vec2(0.0f), 0.0f}; }
+  static MaterialParam rgb(const Vec3& c) { return {c, -1, Vec2(1.0f), Vec2(0.0f), 0.0f}; }
 };
+
+// How a material's alpha decides coverage (glTF's alphaMode).
+enum class AlphaMode { kOpaque, kMask, kBlend };
 
 // The Phong/Whitted material (docs/architecture.md, "Shading model"). Defaults: a matte light
 // grey.
@@ -53,6 +57,12 @@ struct Material {
   MaterialParam kt = MaterialParam::value(0.0f);         // transmission weight
   MaterialParam ior = MaterialParam::value(1.0f);        // index of refraction η (> 0)
   MaterialParam absorption = MaterialParam::rgb(Vec3(0.0f));  // σ per unit length, RGB
+  MaterialParam emission = MaterialParam::rgb(Vec3(0.0f));    // light given off, RGB
+  MaterialParam occlusion = MaterialParam::value(1.0f);       // scales the ambient term
+  MaterialParam normal_map = MaterialParam::value(1.0f);      // tangent-space map; constant.x = scale
+  MaterialParam alpha = MaterialParam::value(1.0f);           // coverage
+  AlphaMode alpha_mode = AlphaMode::kOpaque;
+  float alpha_cutoff = 0.5f;  // kMask: alpha below this is no surface
 };
 
 // --- Geometry ------------------------------------------------------------------------------

@@ -170,7 +170,7 @@ typedef struct DevMaterialParam {
   zk_f4 value;    /* offset  0: the constant: rgb (scalar in x), w = pad. ("constant" is an OpenCL keyword) */
   zk_f4 uv;       /* offset 16: scale u, scale v, offset u, offset v */
   zk_u32 texture; /* offset 32: index into the DevTexture array, or ZK_NO_TEXTURE */
-  zk_u32 pad0;    /* offset 36 */
+  zk_f32 rotation; /* offset 36: texture-coordinate rotation, radians (KHR_texture_transform) */
   zk_u32 pad1;    /* offset 40 */
   zk_u32 pad2;    /* offset 44 */
 } DevMaterialParam; /* total: 48 bytes */
@@ -185,7 +185,19 @@ typedef struct DevMaterial {
   DevMaterialParam kt;         /* offset 288 */
   DevMaterialParam ior;        /* offset 336 */
   DevMaterialParam absorption; /* offset 384: σ, RGB */
-} DevMaterial;                 /* total: 432 bytes */
+  DevMaterialParam emission;   /* offset 432: RGB light the surface gives off itself (0: none) */
+  DevMaterialParam occlusion;  /* offset 480: scalar, multiplies the ambient term (1: none) */
+  DevMaterialParam normal_map; /* offset 528: tangent-space normal map (texture; value.x = scale), or ZK_NO_TEXTURE */
+  DevMaterialParam alpha;      /* offset 576: scalar coverage (glTF base colour alpha) */
+  zk_u32 alpha_mode;           /* offset 624: ZK_ALPHA_* */
+  zk_f32 alpha_cutoff;         /* offset 628: ZK_ALPHA_MASK: a hit with alpha below this is no hit */
+  zk_u32 flags;                /* offset 632: bits for what the kernels may skip (0 until a stage uses them) */
+  zk_u32 pad0;                 /* offset 636 */
+} DevMaterial;                 /* total: 640 bytes */
+
+#define ZK_ALPHA_OPAQUE 0u
+#define ZK_ALPHA_MASK 1u
+#define ZK_ALPHA_BLEND 2u
 
 /* Bounds of a tree, passed to the traversal kernels. */
 typedef struct DevKdInfo {
@@ -274,10 +286,15 @@ typedef struct DevFrame {
   zk_f32 min_weight;       /* offset 136: a ray whose weight falls below this is not traced */
   zk_u32 first_sample;     /* offset 140: index of this frame's first sample (progressive rendering) */
   zk_u32 jitter;           /* offset 144: 1: samples jittered inside the pixel; 0: through its centre */
-  zk_u32 pad0;             /* offset 148 */
-  zk_u32 pad1;             /* offset 152 */
-  zk_u32 pad2;             /* offset 156 */
-} DevFrame;                /* total: 160 bytes */
+  zk_u32 shadow_mode;      /* offset 148: ZK_SHADOWS_* */
+  zk_f32 pixel_spread;     /* offset 152: a camera ray's cone spread angle per pixel, radians (texture level of detail) */
+  zk_u32 pad0;             /* offset 156 */
+  zk_f4 sky_zenith;        /* offset 160: RGB a miss straight along sky_up sees; w = 1: a sky gradient from background (horizon) to it, 0: the plain background */
+  zk_f4 sky_up;            /* offset 176: unit up direction of the sky; w = pad */
+} DevFrame;                /* total: 192 bytes */
+
+#define ZK_SHADOWS_OPAQUE 0u
+#define ZK_SHADOWS_FILTERED 1u
 
 /* A camera (later: reflected, refracted) ray's state beside its DevRay in the path queue. */
 typedef struct DevPathState {
@@ -341,10 +358,10 @@ typedef struct DevQueueCounters {
   F(DevMaterialParam, value, 0)      \
   F(DevMaterialParam, uv, 16)        \
   F(DevMaterialParam, texture, 32)   \
-  F(DevMaterialParam, pad0, 36)      \
+  F(DevMaterialParam, rotation, 36)  \
   F(DevMaterialParam, pad1, 40)      \
   F(DevMaterialParam, pad2, 44)      \
-  S(DevMaterial, 432, 16)            \
+  S(DevMaterial, 640, 16)            \
   F(DevMaterial, color, 0)           \
   F(DevMaterial, kd, 48)             \
   F(DevMaterial, ks, 96)             \
@@ -354,6 +371,14 @@ typedef struct DevQueueCounters {
   F(DevMaterial, kt, 288)            \
   F(DevMaterial, ior, 336)           \
   F(DevMaterial, absorption, 384)    \
+  F(DevMaterial, emission, 432)      \
+  F(DevMaterial, occlusion, 480)     \
+  F(DevMaterial, normal_map, 528)    \
+  F(DevMaterial, alpha, 576)         \
+  F(DevMaterial, alpha_mode, 624)    \
+  F(DevMaterial, alpha_cutoff, 628)  \
+  F(DevMaterial, flags, 632)         \
+  F(DevMaterial, pad0, 636)          \
   S(DevKdInfo, 32, 16)              \
   F(DevKdInfo, bounds_min, 0)       \
   F(DevKdInfo, bounds_max, 16)      \
@@ -381,7 +406,7 @@ typedef struct DevQueueCounters {
   F(DevLight, color, 16)            \
   F(DevLight, edge_u, 32)           \
   F(DevLight, edge_v, 48)           \
-  S(DevFrame, 160, 16)              \
+  S(DevFrame, 192, 16)              \
   F(DevFrame, eye, 0)               \
   F(DevFrame, forward, 16)          \
   F(DevFrame, right, 32)            \
@@ -401,9 +426,11 @@ typedef struct DevQueueCounters {
   F(DevFrame, min_weight, 136)      \
   F(DevFrame, first_sample, 140)    \
   F(DevFrame, jitter, 144)          \
-  F(DevFrame, pad0, 148)            \
-  F(DevFrame, pad1, 152)            \
-  F(DevFrame, pad2, 156)            \
+  F(DevFrame, shadow_mode, 148)     \
+  F(DevFrame, pixel_spread, 152)    \
+  F(DevFrame, pad0, 156)            \
+  F(DevFrame, sky_zenith, 160)      \
+  F(DevFrame, sky_up, 176)          \
   S(DevPathState, 48, 16)           \
   F(DevPathState, weight, 0)        \
   F(DevPathState, absorption, 16)   \
