@@ -38,6 +38,7 @@ add_library(zrak_scene STATIC
   scene/json_document.cpp
   scene/scene_json.cpp
   scene/scene.cpp
+  scene/default_view.cpp
   scene/scene_file.cpp
   scene/gltf_check.cpp
   scene/scene_geometry.cpp

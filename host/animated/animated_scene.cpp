@@ -85,8 +85,9 @@ void AnimatedScene::add_character(const std::string& name, const std::string& pa
   }
 }
 
-AnimatedScene load_animated_scene(const std::string& path) {
+AnimatedScene load_animated_scene(const std::string& path, const LoadOptions& options) {
   AnimatedScene a;
+  a.scene.strict = options.strict;
   const std::string ext = lower_extension(path);
   if (ext == ".aff") {
     a.aff = std::make_unique<AffScene>(load_aff(path));
@@ -109,15 +110,11 @@ AnimatedScene load_animated_scene(const std::string& path) {
       for (const MeshObject& m : a.scene.sub_scenes[in.sub_scene].meshes)
         bounds.extend(transform_bounds(m.mesh.bounds(), in.world_from_object * m.world_from_object));
     if (bounds.empty()) throw InputError(path, "the character has no triangles to draw");
-    a.scene.camera = camera_framing(bounds, Vec3(0.0f, -0.25f, -1.0f));
-    Light light;
-    light.name = "default";
-    light.position = bounds.center() + Vec3(0.3f, 1.5f, 1.2f) * (0.5f * glm::length(bounds.extent()));
-    a.scene.lights.push_back(light);
+    frame_model(a.scene, bounds, model_axes(path), options.view);
     return a;
   }
   if (ext == ".json") {
-    SceneFile file = load_scene_json_full(path);
+    SceneFile file = load_scene_json_full(path, options.strict);
     a.scene = std::move(file.scene);
     for (const CharacterSpec& c : file.characters) {
       try {
@@ -128,7 +125,7 @@ AnimatedScene load_animated_scene(const std::string& path) {
     }
     return a;
   }
-  a.scene = load_scene(path);
+  a.scene = load_scene(path, options);
   return a;
 }
 

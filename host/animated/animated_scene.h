@@ -22,6 +22,7 @@
 
 #include "host/anim/animation.h"
 #include "host/scene/scene.h"
+#include "host/scene/scene_file.h"
 
 namespace zrak {
 
@@ -67,6 +68,6 @@ class AnimatedScene {
 // .aff: BART; .ms3d, .glb, .gltf, a .3ds with keyframer tracks: a character alone, framed by
 // the camera and lit; .json:
 // the scene with its "characters"; anything else load_scene() reads: a static scene.
-AnimatedScene load_animated_scene(const std::string& path);
+AnimatedScene load_animated_scene(const std::string& path, const LoadOptions& options = {});
 
 }  // namespace zrak

@@ -45,6 +45,42 @@ inline std::string quote_excerpt(const std::string& text) {
   return out + (text.size() > n ? "…'" : "'");
 }
 
+// A name from a file (a texture path, a material name) as a message prints it: valid UTF-8
+// as it is, every byte of an invalid sequence and every control character as \xNN.
+inline std::string printable_name(const std::string& text) {
+  static const char* hex = "0123456789abcdef";
+  std::string out;
+  const auto escape = [&](unsigned char c) {
+    out += "\\x";
+    out += hex[c >> 4];
+    out += hex[c & 15];
+  };
+  const size_t n = text.size();
+  for (size_t i = 0; i < n;) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    size_t len = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xe ? 3 : (c >> 3) == 0x1e ? 4 : 0;
+    bool ok = len > 0 && i + len <= n;
+    unsigned long cp = len == 1 ? c : len == 2 ? (c & 0x1f) : len == 3 ? (c & 0x0f) : (c & 0x07);
+    for (size_t k = 1; ok && k < len; ++k) {
+      const unsigned char cc = static_cast<unsigned char>(text[i + k]);
+      ok = (cc >> 6) == 0x2;
+      cp = (cp << 6) | (cc & 0x3f);
+    }
+    // Overlong forms, surrogates and code points past U+10FFFF are not UTF-8.
+    if (ok && len > 1)
+      ok = cp >= (len == 2 ? 0x80ul : len == 3 ? 0x800ul : 0x10000ul) && cp <= 0x10FFFFul && !(cp >= 0xD800ul && cp <= 0xDFFFul);
+    if (ok && len == 1 && (c < 0x20 || c == 0x7f)) ok = false;
+    if (!ok) {
+      escape(c);
+      ++i;
+    } else {
+      out.append(text, i, len);
+      i += len;
+    }
+  }
+  return out;
+}
+
 // An animation's time must be a number: NaN or ±inf has no place among the keys (a key
 // search on NaN once read past the key array). Throws Error naming `what` otherwise.
 inline void require_finite_time(double seconds, const std::string& what) {

@@ -225,6 +225,10 @@ DevFrame flatten_frame(const RenderSettings& settings, const PinholeCamera& came
   frame.up = f4(camera.up);
   frame.ambient = f4(settings.ambient);
   frame.background = f4(settings.background);
+  if (settings.sky) {
+    frame.sky_zenith = f4(settings.sky_zenith, 1.0f);
+    frame.sky_up = f4(glm::normalize(settings.sky_up));
+  }
   frame.width = static_cast<zk_u32>(settings.width);
   frame.height = static_cast<zk_u32>(settings.height);
   frame.spp = static_cast<zk_u32>(settings.samples_per_pixel);

@@ -108,26 +108,50 @@ bool get_color(const aiMaterial& m, const char* key, unsigned type, unsigned ind
   return true;
 }
 
-// The file a model's texture names: relative to the model, with a letter-case-blind fallback.
-std::string resolve_texture(const std::string& model_path, const std::string& written) {
+// `dir`/`name`, or a file in `dir` whose name differs from `name` only in letter case
+// (3DS files written on Windows say "TEST.PNG" for test.png); "" when neither exists.
+std::string file_in(const fs::path& dir, const std::string& name) {
+  std::error_code ec;
+  const fs::path exact = dir / name;
+  if (fs::is_regular_file(exact, ec)) return exact.string();
+  const std::string wanted = lower(name);
+  const fs::path where = dir.empty() ? fs::path(".") : dir;
+  if (fs::is_directory(where, ec))
+    for (const fs::directory_entry& e : fs::directory_iterator(where, ec))
+      if (e.is_regular_file(ec) && lower(e.path().filename().string()) == wanted) return (dir / e.path().filename()).string();
+  return "";
+}
+
+}  // namespace
+
+std::string find_model_texture(const std::string& model_path, const std::string& written, std::string* looked) {
   std::string name = written;
   std::replace(name.begin(), name.end(), '\\', '/');
+  const fs::path model_dir = fs::path(model_path).parent_path();
   fs::path p(name);
-  if (p.is_relative()) p = fs::path(model_path).parent_path() / p;
-  std::error_code ec;
-  if (fs::is_regular_file(p, ec)) return p.string();
-
-  const fs::path dir = p.parent_path().empty() ? fs::path(".") : p.parent_path();
-  const std::string wanted = lower(p.filename().string());
-  if (fs::is_directory(dir, ec))
-    for (const fs::directory_entry& e : fs::directory_iterator(dir, ec))
-      if (e.is_regular_file(ec) && lower(e.path().filename().string()) == wanted) {
-        log_debug(model_path + ": texture '" + written + "' found as " + e.path().string());
-        return e.path().string();
-      }
-  throw InputError(model_path,
-                   "texture '" + written + "' not found (looked for " + p.string() + ")");
+  if (p.is_relative()) p = model_dir / p;
+  p = p.lexically_normal();
+  // 1. As written, relative to the model.
+  std::string found = p.has_filename() ? file_in(p.parent_path(), p.filename().string()) : "";
+  // 2. Its bare name beside the model ("data/Wood.bmp" or "C:\art\Wood.bmp" for Wood.bmp).
+  const fs::path beside = model_dir / p.filename();
+  if (found.empty() && p.has_filename() && beside.lexically_normal() != p)
+    found = file_in(model_dir, p.filename().string());
+  if (looked != nullptr) {
+    *looked = p.string();
+    if (p.has_filename() && beside.lexically_normal() != p) *looked += ", then " + beside.string();
+  }
+  if (!found.empty() && found != p.string())
+    log_debug(model_path + ": texture '" + printable_name(written) + "' found as " + printable_name(found));
+  return found;
 }
+
+void texture_unusable(const Scene& scene, const std::string& model_path, const std::string& what) {
+  if (scene.strict) throw InputError(model_path, what);
+  log_warn(model_path + ": " + what + "; using the material's constant value (--strict makes this an error)");
+}
+
+namespace {
 
 TextureWrap wrap_of(aiTextureMapMode mode) {
   switch (mode) {
@@ -140,13 +164,15 @@ TextureWrap wrap_of(aiTextureMapMode mode) {
 // A material's first texture of `type`, if any, as a resolved file (or nothing for an
 // embedded one), with its wrap mode and UV transform.
 struct TextureRef {
+  std::string model;                   // the model file that names it
+  std::string what;                    // "material 'M': texture 'T'", for messages
   std::string file;                    // the file, or "MODEL:*N" for an embedded image
   const aiTexture* embedded = nullptr;  // owned by the aiScene
   TextureWrap wrap = TextureWrap::kRepeat;
   Vec2 uv_scale{1.0f}, uv_offset{0.0f};
 };
 
-bool find_texture(const std::string& model_path, const aiScene& ai, const aiMaterial& m,
+bool find_texture(const Scene& scene, const std::string& model_path, const aiScene& ai, const aiMaterial& m,
                   aiTextureType type, TextureRef& ref) {
   if (m.GetTextureCount(type) == 0) return false;
   aiString written;
@@ -156,18 +182,22 @@ bool find_texture(const std::string& model_path, const aiScene& ai, const aiMate
   if (m.GetTexture(type, 0, &written, nullptr, &uv_index, nullptr, nullptr, mode) != AI_SUCCESS)
     return false;
   const std::string name = written.C_Str();
-  const std::string what = model_path + ": material '" + m.GetName().C_Str() + "'";
+  const std::string what = model_path + ": material '" + printable_name(m.GetName().C_Str()) + "'";
+  ref.model = model_path;
+  ref.what = std::string("material '") + printable_name(m.GetName().C_Str()) + "': " +
+             aiTextureTypeToString(type) + " texture '" + printable_name(name) + "'";
   if (wrap_of(mode[0]) != wrap_of(mode[1]))
     log_warn(what + ": texture '" + name +
              "' wraps differently in u and v; zrak uses the u mode for both");
   if (uv_index != 0)
-    log_warn(what + ": texture '" + name + "' uses UV channel " + std::to_string(uv_index) +
+    log_warn(what + ": texture '" + printable_name(name) + "' uses UV channel " + std::to_string(uv_index) +
              "; zrak keeps only channel 0");
   if (!name.empty() && name[0] == '*') {
     ref.embedded = ai.GetEmbeddedTexture(name.c_str());
-    if (ref.embedded == nullptr)
-      throw InputError(model_path, std::string("material '") + m.GetName().C_Str() +
-                                       "': embedded texture " + name + " does not exist");
+    if (ref.embedded == nullptr) {
+      texture_unusable(scene, model_path, ref.what + ": the file has no embedded texture " + printable_name(name));
+      return false;
+    }
     if (ref.embedded->mHeight != 0) {
       log_warn(what + ": embedded texture " + name + " (" + aiTextureTypeToString(type) +
                ") is stored uncompressed, which zrak does not read; using the constant value");
@@ -175,7 +205,12 @@ bool find_texture(const std::string& model_path, const aiScene& ai, const aiMate
     }
     ref.file = model_path + ":" + name;
   } else {
-    ref.file = resolve_texture(model_path, name);
+    std::string looked;
+    ref.file = find_model_texture(model_path, name, &looked);
+    if (ref.file.empty()) {
+      texture_unusable(scene, model_path, ref.what + " not found (looked for " + printable_name(looked) + ")");
+      return false;
+    }
   }
   ref.wrap = wrap_of(mode[0]);
   aiUVTransform t;
@@ -183,7 +218,7 @@ bool find_texture(const std::string& model_path, const aiScene& ai, const aiMate
     ref.uv_scale = Vec2(t.mScaling.x, t.mScaling.y);
     ref.uv_offset = Vec2(t.mTranslation.x, t.mTranslation.y);
     if (t.mRotation != 0.0f)
-      log_warn(what + ": texture '" + name + "' has a UV rotation, which is ignored");
+      log_warn(what + ": texture '" + printable_name(name) + "' has a UV rotation, which is ignored");
   }
   return true;
 }
@@ -199,32 +234,46 @@ Texture load_ref(const TextureRef& ref, int channels) {
   return make_texture(ref.file, width, height, rgb, channels, ref.wrap);
 }
 
-// Index in scene.textures of `ref` with `channels`, loaded on first use.
+// Index in scene.textures of `ref` with `channels`, loaded on first use; -1 (after
+// texture_unusable) when the file cannot be read.
 int add_ref(Scene& scene, const TextureRef& ref, int channels) {
-  if (ref.embedded == nullptr) return add_texture(scene, ref.file, channels, ref.wrap);
-  for (size_t i = 0; i < scene.textures.size(); ++i) {
-    const Texture& t = scene.textures[i];
-    if (t.path == ref.file && t.channels == channels && t.wrap == ref.wrap)
-      return static_cast<int>(i);
+  try {
+    if (ref.embedded == nullptr) return add_texture(scene, ref.file, channels, ref.wrap);
+    for (size_t i = 0; i < scene.textures.size(); ++i) {
+      const Texture& t = scene.textures[i];
+      if (t.path == ref.file && t.channels == channels && t.wrap == ref.wrap)
+        return static_cast<int>(i);
+    }
+    scene.textures.push_back(load_ref(ref, channels));
+    return static_cast<int>(scene.textures.size() - 1);
+  } catch (const InputError& e) {
+    texture_unusable(scene, ref.model, ref.what + " cannot be used: " + e.what());
+    return -1;
   }
-  scene.textures.push_back(load_ref(ref, channels));
-  return static_cast<int>(scene.textures.size() - 1);
 }
 
 void attach(MaterialParam& param, Scene& scene, const TextureRef& ref, int channels) {
-  param.texture = add_ref(scene, ref, channels);
+  const int texture = add_ref(scene, ref, channels);
+  if (texture < 0) return;
+  param.texture = texture;
   param.uv_scale = ref.uv_scale;
   param.uv_offset = ref.uv_offset;
 }
 
-// kt = 1 - d · map_d as a texture of its own (constant 1), keyed by file and d.
+// kt = 1 - d · map_d as a texture of its own (constant 1), keyed by file and d; -1 as add_ref.
 int transmission_from_alpha(Scene& scene, const TextureRef& ref, float d) {
   std::ostringstream key;
   key << ref.file << " [map_d as kt = 1 - " << d << " * value]";
   for (size_t i = 0; i < scene.textures.size(); ++i)
     if (scene.textures[i].path == key.str() && scene.textures[i].wrap == ref.wrap)
       return static_cast<int>(i);
-  Texture t = load_ref(ref, 1);
+  Texture t;
+  try {
+    t = load_ref(ref, 1);
+  } catch (const InputError& e) {
+    texture_unusable(scene, ref.model, ref.what + " cannot be used: " + e.what());
+    return -1;
+  }
   for (float& v : t.texels) v = std::clamp(1.0f - d * v, 0.0f, 1.0f);
   t.path = key.str();
   scene.textures.push_back(std::move(t));
@@ -238,7 +287,7 @@ Material from_phong(const std::string& path, const aiScene& ai, const aiMaterial
   // Diffuse
   get_color(m, AI_MATKEY_COLOR_DIFFUSE, mat.color.constant);
   mat.kd = MaterialParam::value(1.0f);
-  if (find_texture(path, ai, m, aiTextureType_DIFFUSE, ref)) attach(mat.color, scene, ref, 3);
+  if (find_texture(scene, path, ai, m, aiTextureType_DIFFUSE, ref)) attach(mat.color, scene, ref, 3);
 
   // Specular highlight
   Vec3 specular(0.0f);
@@ -247,7 +296,7 @@ Material from_phong(const std::string& path, const aiScene& ai, const aiMaterial
   get_float(m, AI_MATKEY_SHININESS_STRENGTH, strength);
   const float ks = std::max(0.0f, mean(specular) * strength);
   mat.ks = MaterialParam::value(ks);
-  if (find_texture(path, ai, m, aiTextureType_SPECULAR, ref)) attach(mat.ks, scene, ref, 1);
+  if (find_texture(scene, path, ai, m, aiTextureType_SPECULAR, ref)) attach(mat.ks, scene, ref, 1);
   float ns = 0.0f;
   if (get_float(m, AI_MATKEY_SHININESS, ns) && ns > 0.0f) mat.shininess = MaterialParam::value(ns);
 
@@ -258,11 +307,14 @@ Material from_phong(const std::string& path, const aiScene& ai, const aiMaterial
   get_float(m, AI_MATKEY_OPACITY, d);
   d = std::clamp(std::isfinite(d) ? d : 1.0f, 0.0f, 1.0f);
   mat.kt = MaterialParam::value(1.0f - d);
-  if (find_texture(path, ai, m, aiTextureType_OPACITY, ref)) {
-    mat.kt = MaterialParam::value(1.0f);
-    mat.kt.texture = transmission_from_alpha(scene, ref, d);
-    mat.kt.uv_scale = ref.uv_scale;
-    mat.kt.uv_offset = ref.uv_offset;
+  if (find_texture(scene, path, ai, m, aiTextureType_OPACITY, ref)) {
+    const int texture = transmission_from_alpha(scene, ref, d);
+    if (texture >= 0) {
+      mat.kt = MaterialParam::value(1.0f);
+      mat.kt.texture = texture;
+      mat.kt.uv_scale = ref.uv_scale;
+      mat.kt.uv_offset = ref.uv_offset;
+    }
   }
   if (illum == 4 || illum == 6 || illum == 7) {
     float ni = 1.0f;
@@ -285,8 +337,8 @@ Material from_gltf(const std::string& path, const aiScene& ai, const aiMaterial&
   // Base colour
   if (!get_color(m, AI_MATKEY_BASE_COLOR, mat.color.constant))
     get_color(m, AI_MATKEY_COLOR_DIFFUSE, mat.color.constant);
-  if (find_texture(path, ai, m, aiTextureType_BASE_COLOR, ref) ||
-      find_texture(path, ai, m, aiTextureType_DIFFUSE, ref))
+  if (find_texture(scene, path, ai, m, aiTextureType_BASE_COLOR, ref) ||
+      find_texture(scene, path, ai, m, aiTextureType_DIFFUSE, ref))
     attach(mat.color, scene, ref, 3);
 
   // Metallic-roughness onto diffuse / glossy mirror / highlight

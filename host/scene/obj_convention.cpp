@@ -241,8 +241,9 @@ bool uses_obj_convention(const std::string& path) {
   return false;
 }
 
-Scene load_obj_convention(const std::string& path) {
+Scene load_obj_convention(const std::string& path, bool strict) {
   Scene scene;
+  scene.strict = strict;
   scene.source = path;
   const assimp_import::File file = assimp_import::read(path, /*pretransform=*/false);
   const aiScene& ai = *file.scene;

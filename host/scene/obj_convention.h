@@ -16,6 +16,7 @@ namespace zrak {
 // True when some object name in the OBJ file ends in one of the convention's suffixes.
 bool uses_obj_convention(const std::string& path);
 
-Scene load_obj_convention(const std::string& path);
+// strict: Scene::strict (a missing or unreadable texture is an error).
+Scene load_obj_convention(const std::string& path, bool strict = false);
 
 }  // namespace zrak

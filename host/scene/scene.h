@@ -118,6 +118,16 @@ struct Camera {
 Camera camera_framing(const Bounds3& bounds, const Vec3& forward = Vec3(0.0f, 0.0f, -1.0f),
                       float fov_y_degrees = 45.0f);
 
+// The limits of RenderSettings, the one place the scene format (docs/scene-format.md) and
+// the command line take them from.
+namespace limits {
+constexpr int kMaxSpp = 65536;
+constexpr int kMaxDepth = 64;
+constexpr int kMaxAreaSamples = 4096;
+constexpr int kMaxGlossySamples = 4096;
+constexpr int kMinTile = 8, kMaxTile = 1024;
+}  // namespace limits
+
 struct RenderSettings {
   int width = 640, height = 480;
   int samples_per_pixel = 1;
@@ -127,7 +137,10 @@ struct RenderSettings {
   int tile_size = 64;            // 8 … 1024
   float min_weight = 1e-3f;      // a ray whose weight falls below this stops
   Vec3 ambient{0.05f};
-  Vec3 background{0.0f};
+  Vec3 background{0.0f};         // what a ray that hits nothing sees (the sky's horizon)
+  bool sky = false;              // a gradient from `background` at the horizon to sky_zenith
+  Vec3 sky_zenith{0.0f};
+  Vec3 sky_up{0.0f, 1.0f, 0.0f}; // unit
   uint32_t seed = 0;
   int first_sample = 0;          // progressive rendering: this frame draws samples first_sample …
   bool jitter = false;           // jitter even one sample per pixel (always with more than one)
@@ -154,6 +167,8 @@ struct Instance {
 
 struct Scene {
   std::string source;  // the file it came from
+  std::string default_view;  // a bare model's chosen camera as scene-file JSON (default_view.h); "" otherwise
+  bool strict = false;  // a texture a model names that is missing or unreadable is an error, not a warning
   Camera camera;
   RenderSettings settings;
   std::vector<Light> lights;

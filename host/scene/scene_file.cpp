@@ -12,24 +12,19 @@
 
 namespace zrak {
 
-Scene load_scene(const std::string& path) {
+Scene load_scene(const std::string& path, const LoadOptions& options) {
   const std::string ext = lower_extension(path);
-  if (ext == ".json") return load_scene_json(path);
-  if (ext == ".obj" && uses_obj_convention(path)) return load_obj_convention(path);
+  if (ext == ".json") return load_scene_json(path, options.strict);
+  if (ext == ".obj" && uses_obj_convention(path)) return load_obj_convention(path, options.strict);
   // Never a model for Assimp to guess at ("No suitable reader", "OBJ: invalid face index").
   if (ext == ".aff")
     throw InputError(path, "an AFF (BART) animation: load it with load_animated_scene (host/animated/animated_scene.h)");
 
   Scene scene;
   scene.source = path;
+  scene.strict = options.strict;
   scene.meshes.push_back(load_model(path, scene));
-  const Bounds3 bounds = scene.meshes.back().mesh.bounds();
-  scene.camera = camera_framing(bounds, Vec3(0.0f, -0.25f, -1.0f));
-  // A white point light above and in front (the benchmark's light), so a model is lit.
-  Light light;
-  light.name = "default";
-  light.position = bounds.center() + Vec3(0.3f, 1.5f, 0.2f) * (0.5f * glm::length(bounds.extent()));
-  scene.lights.push_back(light);
+  frame_model(scene, scene.meshes.back().mesh.bounds(), model_axes(path), options.view);
   return scene;
 }
 

@@ -60,9 +60,17 @@ struct Target {
 
 class SceneLoader {
  public:
-  SceneFile load(const std::string& path) {
+  SceneFile load(const std::string& path, bool strict) {
     scene_.source = path;
     load_file(path, {});
+    // Strict when asked, or when any file of the scene says so (before any model is read).
+    scene_.strict = strict;
+    for (const auto& doc : docs_) {
+      const Node r = root(*doc);
+      if (!r.has("strict")) continue;
+      if (!r["strict"].v->is_boolean()) r["strict"].fail("expected true or false, " + r["strict"].found());
+      scene_.strict = scene_.strict || r["strict"].v->get<bool>();
+    }
     read_camera_and_settings();
     for (const auto& doc : docs_) read_materials(root(*doc));
     for (const auto& doc : docs_) read_sub_scenes(root(*doc));
@@ -106,7 +114,7 @@ class SceneLoader {
     const std::string canonical = fs::weakly_canonical(path, ec).string();
     auto doc = parse_document(path);
     const Node r = root(*doc);
-    r.expect_object({"include", "camera", "settings", "lights", "materials", "objects", "sub_scenes",
+    r.expect_object({"include", "strict", "camera", "settings", "lights", "materials", "objects", "sub_scenes",
                      "instances", "characters"});
     chain.push_back(canonical);
     chain_names_.push_back(path);
@@ -156,7 +164,7 @@ class SceneLoader {
 
   static void read_settings(const Node& s, RenderSettings& out) {
     s.expect_object({"size", "spp", "depth", "area_samples", "glossy_samples", "tile", "ambient",
-                     "background", "seed", "min_weight"});
+                     "background", "sky", "seed", "min_weight"});
     if (s.has("size")) {
       const Node size = s["size"];
       if (!size.v->is_array() || size.v->size() != 2)
@@ -164,13 +172,24 @@ class SceneLoader {
       out.width = static_cast<int>(size.item(0).integer(1, kMaxImageSide));
       out.height = static_cast<int>(size.item(1).integer(1, kMaxImageSide));
     }
-    if (s.has("spp")) out.samples_per_pixel = static_cast<int>(s["spp"].integer(1, 65536));
-    if (s.has("depth")) out.max_depth = static_cast<int>(s["depth"].integer(0, 64));
-    if (s.has("area_samples")) out.area_light_samples = static_cast<int>(s["area_samples"].integer(1, 4096));
-    if (s.has("glossy_samples")) out.glossy_samples = static_cast<int>(s["glossy_samples"].integer(1, 4096));
-    if (s.has("tile")) out.tile_size = static_cast<int>(s["tile"].integer(8, 1024));
+    if (s.has("spp")) out.samples_per_pixel = static_cast<int>(s["spp"].integer(1, limits::kMaxSpp));
+    if (s.has("depth")) out.max_depth = static_cast<int>(s["depth"].integer(0, limits::kMaxDepth));
+    if (s.has("area_samples")) out.area_light_samples = static_cast<int>(s["area_samples"].integer(1, limits::kMaxAreaSamples));
+    if (s.has("glossy_samples")) out.glossy_samples = static_cast<int>(s["glossy_samples"].integer(1, limits::kMaxGlossySamples));
+    if (s.has("tile")) out.tile_size = static_cast<int>(s["tile"].integer(limits::kMinTile, limits::kMaxTile));
     if (s.has("ambient")) out.ambient = s["ambient"].rgb();
     if (s.has("background")) out.background = s["background"].rgb();
+    if (s.has("sky")) {
+      const Node sky = s["sky"];
+      sky.expect_object({"zenith", "up"});
+      out.sky = true;
+      out.sky_zenith = sky.require("zenith").rgb();
+      if (sky.has("up")) {
+        const Vec3 up = sky["up"].vec3();
+        if (!(glm::length(up) > 0.0f)) sky["up"].fail("the sky's up direction must not be [0, 0, 0]");
+        out.sky_up = glm::normalize(up);
+      }
+    }
     if (s.has("seed")) out.seed = static_cast<uint32_t>(s["seed"].integer(0, 4294967295LL));
     if (s.has("min_weight")) {
       out.min_weight = s["min_weight"].number_min(0.0f);
@@ -621,8 +640,8 @@ class SceneLoader {
 
 }  // namespace
 
-Scene load_scene_json(const std::string& path) { return SceneLoader().load(path).scene; }
+Scene load_scene_json(const std::string& path, bool strict) { return SceneLoader().load(path, strict).scene; }
 
-SceneFile load_scene_json_full(const std::string& path) { return SceneLoader().load(path); }
+SceneFile load_scene_json_full(const std::string& path, bool strict) { return SceneLoader().load(path, strict); }
 
 }  // namespace zrak

@@ -12,7 +12,8 @@
 
 namespace zrak {
 
-Scene load_scene_json(const std::string& path);
+// strict: Scene::strict from the start (a scene's own "strict": true also sets it).
+Scene load_scene_json(const std::string& path, bool strict = false);
 
 // One entry of a scene file's "characters" array, parsed and checked but not loaded: the
 // model file exists, the transform is affine, finite and invertible. Whoever animates the
@@ -37,6 +38,6 @@ struct SceneFile {
 
 // As load_scene_json, with the characters. load_scene_json(path) is
 // load_scene_json_full(path).scene: it checks the characters too.
-SceneFile load_scene_json_full(const std::string& path);
+SceneFile load_scene_json_full(const std::string& path, bool strict = false);
 
 }  // namespace zrak

@@ -27,6 +27,16 @@ inline float3 zk_phong(float3 n, float3 v, float3 l, float3 e, float3 kd_c, floa
   return e * (kd_c * ndl + (float3)(spec)); /* specular in the light's colour */
 }
 
+/* What a ray that hits nothing sees: the background, or with a sky (frame.sky_zenith.w = 1)
+ * a gradient in the height h = D̂ · up of its direction: linear from the background (the
+ * horizon, h = 0) to sky_zenith (h = 1), and below the horizon down to half the background
+ * (h = −1), a ground that is darker than the sky. */
+inline float3 zk_sky(DevFrame frame, float3 d) {
+  if (!(frame.sky_zenith.w > 0.0f)) return frame.background.xyz;
+  const float h = clamp(dot(normalize(d), frame.sky_up.xyz), -1.0f, 1.0f);
+  return h >= 0.0f ? mix(frame.background.xyz, frame.sky_zenith.xyz, h) : frame.background.xyz * (1.0f + 0.5f * h);
+}
+
 /* Queue slots (docs/architecture.md, "The GPU path"): on the GPU path (ZK_PACKET_WIDTH 1)
  * a work-group takes one slot range per queue with one atomic add, each item its part by a
  * prefix sum in local memory; elsewhere every ray takes its slot with an atomic add of its own
@@ -254,7 +264,7 @@ __kernel void shade_surface(uint first, uint end, __global const DevRay* rays, _
       weight *= select((float3)(1.0f), exp(-sigma * (hit.t * length(ray.dir_tmax.xyz))), isgreater(sigma, (float3)(0.0f)));
     }
     if (hit.id == ZK_MISS) {
-      zk_add_to_pixel(sums, path.pixel, weight * frame.background.xyz);
+      zk_add_to_pixel(sums, path.pixel, weight * zk_sky(frame, ray.dir_tmax.xyz));
     } else {
       shaded = 1;
       const float3 d = ray.dir_tmax.xyz;

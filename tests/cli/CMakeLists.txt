@@ -213,6 +213,10 @@ zrak_cli_failure("render: a PNG that claims 15000x15000" "huge_header\\.png: the
   ${ZRAK_BIN} render ${BAD}/huge_texture.json -o ${BAD}/x.png --size 8)
 file(WRITE ${BAD}/truncated_texture.json "{ \"materials\": { \"t\": { \"color\": { \"texture\": \"${HOSTILE}/truncated_pixels.png\" } } },\n"
   "  \"objects\": [ { \"mesh\": \"one_triangle.obj\", \"material\": \"t\" } ] }\n")
+add_test(NAME "cli: render: a model's missing and unreadable textures warn, --strict and a strict scene make them errors"
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/model_textures_test.sh ${ZRAK_BIN} ${HOSTILE} ${CMAKE_CURRENT_BINARY_DIR}/model-textures)
+set_tests_properties("cli: render: a model's missing and unreadable textures warn, --strict and a strict scene make them errors"
+  PROPERTIES ENVIRONMENT "ZRAK_CACHE_DIR=${CMAKE_BINARY_DIR}/test-kernel-cache")
 add_test(NAME "cli: render: a truncated PNG texture, one line of error" COMMAND bash
   ${CMAKE_CURRENT_SOURCE_DIR}/expect_one_line.sh "truncated_pixels\\.png: "
   ${ZRAK_BIN} render ${BAD}/truncated_texture.json -o ${BAD}/x.png --size 8)

@@ -18,7 +18,9 @@
 namespace zrak::cli {
 
 int run_render_animation(const RenderOptions& o) {
-  AnimatedScene a = load_animated_scene(o.input);
+  AnimatedScene a = load_animated_scene(o.input, load_options(o));
+  if (!a.scene.default_view.empty())
+    std::printf("zrak render: the model's camera, for a scene file: \"camera\": %s\n", a.scene.default_view.c_str());
   const RenderSettings settings = settings_for(a.scene, o);
   const ClContexts devices(select_devices(o.device));
   Renderer renderer(devices.get(), a.scene);

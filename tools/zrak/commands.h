@@ -2,8 +2,10 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "host/scene/scene.h"
+#include "host/scene/scene_file.h"
 
 namespace zrak::cli {
 
@@ -21,6 +23,8 @@ struct RenderOptions {
   int spp = -1, area_samples = -1, glossy_samples = -1, depth = -1, tile = -1;
   long long seed = -1;
   bool preview = false;  // colour × |N·V| only (host/render/preview.h)
+  bool strict = false;   // --strict (Scene::strict)
+  std::vector<float> view;  // --view AZIMUTH,ELEVATION (empty: the default)
   bool has_time = false;  // --time: one frame of an animated scene at `time` seconds
   double time = 0.0;
   std::string frames;     // --frames A:B (or all): a sequence, `out` a pattern with %d
@@ -28,6 +32,8 @@ struct RenderOptions {
 int run_render(const RenderOptions& o);
 // Scene settings with the options' overrides.
 RenderSettings settings_for(const Scene& scene, const RenderOptions& o);
+// --strict and --view as load options.
+LoadOptions load_options(const RenderOptions& o);
 // --time / --frames (animate.cpp).
 int run_render_animation(const RenderOptions& o);
 

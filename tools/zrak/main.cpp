@@ -40,16 +40,26 @@ int main(int argc, char** argv) {
   render_cmd->add_option("input", render.input, "Scene (.json, an OBJ in the thesis's convention) or any model file")->required();
   render_cmd->add_option("-o,--out", render.out, "Output image (.png, .exr, …)")->required();
   render_cmd->add_option("--size", render_size, "Image size WxH (or N for NxN); default: the scene's settings");
-  render_cmd->add_option("--spp", render.spp, "Samples per pixel (anti-aliasing)")->check(CLI::Range(1, 65536));
+  render_cmd->add_option("--spp", render.spp, "Samples per pixel (anti-aliasing)")->check(CLI::Range(1, zrak::limits::kMaxSpp));
   render_cmd->add_option("--area-samples", render.area_samples, "Shadow rays per area light (lights without their own count)")
-      ->check(CLI::Range(1, 4096));
+      ->check(CLI::Range(1, zrak::limits::kMaxAreaSamples));
   render_cmd->add_option("--depth", render.depth, "Maximum reflection/refraction depth (0: direct light only)")
-      ->check(CLI::Range(0, 32));
+      ->check(CLI::Range(0, zrak::limits::kMaxDepth));
   render_cmd->add_option("--glossy-samples", render.glossy_samples, "Rays in a glossy material's cone")
-      ->check(CLI::Range(1, 1024));
-  render_cmd->add_option("--tile", render.tile, "Tile size in pixels")->check(CLI::Range(8, 1024));
+      ->check(CLI::Range(1, zrak::limits::kMaxGlossySamples));
+  render_cmd->add_option("--tile", render.tile, "Tile size in pixels")
+      ->check(CLI::Range(zrak::limits::kMinTile, zrak::limits::kMaxTile));
   render_cmd->add_option("--seed", render.seed, "Random seed")->check(CLI::Range(0LL, 4294967295LL));
   render_cmd->add_flag("--preview", render.preview, "Material colour × |N·V| only, no lights");
+  render_cmd->add_flag("--strict", render.strict,
+                       "A texture a model names that is missing or unreadable is an error (default: a warning, and "
+                       "the material's constant value)");
+  render_cmd->add_option("--view", render.view,
+                         "A bare model: where the camera stands, AZIMUTH,ELEVATION in degrees from the model's front "
+                         "(default 30,20)")
+      ->delimiter(',')
+      ->expected(2)
+      ->check(kFinite);
   CLI::Option* time_opt = render_cmd->add_option("--time", render.time,
       "Animated scenes (AFF, characters): render the frame at T seconds")->check(kFinite);
   CLI::Option* frames_opt = render_cmd->add_option("--frames", render.frames,
@@ -105,7 +115,7 @@ int main(int argc, char** argv) {
   bench_cmd->add_option("--frames", demo_bench.frames, "With --demos: frames per timed run")->check(CLI::Range(1, 1000));
   bench_cmd->add_option("--out", demo_bench.out_dir, "With --demos: where demos_fps.csv and demos_fps.png go");
   bench_cmd->add_option("--sizes", scene_bench.sizes, "With --scene: image sides to measure")->delimiter(',');
-  bench_cmd->add_option("--depth", scene_bench.depth, "With --scene: maximum depth")->check(CLI::Range(0, 32));
+  bench_cmd->add_option("--depth", scene_bench.depth, "With --scene: maximum depth")->check(CLI::Range(0, zrak::limits::kMaxDepth));
   bench_cmd->add_option("--size", bench.size, "Image side in pixels (primary rays = size²)");
   bench_cmd->add_flag("--embree", bench.embree, "Also measure Embree 3 on the same rays");
   bench_cmd->add_option("--runs", bench.runs, "Timed runs per figure (median reported)");

@@ -35,6 +35,13 @@ RenderSettings settings_for(const Scene& scene, const RenderOptions& o) {
   return settings;
 }
 
+LoadOptions load_options(const RenderOptions& o) {
+  LoadOptions options;
+  options.strict = o.strict;
+  if (o.view.size() == 2) options.view = {o.view[0], o.view[1]};
+  return options;
+}
+
 int run_render(const RenderOptions& o) {
   set_read_root(o.root);
   // An AFF file is an animation even without --time: its frame at 0 s (or --time's).
@@ -42,7 +49,8 @@ int run_render(const RenderOptions& o) {
   using Clock = std::chrono::steady_clock;
   check_writable_path(o.out);
   const auto t0 = Clock::now();
-  const Scene scene = load_scene(o.input);
+  const Scene scene = load_scene(o.input, load_options(o));
+  if (!scene.default_view.empty()) std::printf("zrak render: the model's camera, for a scene file: \"camera\": %s\n", scene.default_view.c_str());
   const auto t1 = Clock::now();
   const ClContexts devices(select_devices(o.device));
   const auto t_device = Clock::now();

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstring>
 #include <iterator>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <string>
@@ -166,24 +167,74 @@ TEST_CASE("MTL: Kd, Ks, Ns, Ni, d, Tr, illum and map_Kd / map_Ks / map_d become 
   CHECK(scene.textures.size() == 3);  // tex.png as RGB and as grey, alpha.png as kt
 }
 
-TEST_CASE("MTL: a texture that does not exist is an InputError naming model and texture", "[scene]") {
+TEST_CASE("MTL: a texture that does not exist keeps the constant, and is an InputError when strict", "[scene]") {
   zrak::test::TempDir dir;
-  write_text(dir.file("m.mtl"), "newmtl a\nKd 1 1 1\nmap_Kd textures/nothing.png\n");
+  write_text(dir.file("m.mtl"), "newmtl a\nKd 0.25 0.5 0.75\nmap_Kd textures/nothing.png\n");
   write_text(dir.file("m.obj"), quad_obj("m.mtl", "a"));
+  {
+    zrak::Scene scene;
+    const zrak::MeshObject o = zrak::load_model(dir.file("m.obj"), scene);
+    const zrak::Material& a = material_named(scene, "m.obj:a");
+    CHECK(a.color.texture == -1);
+    CHECK(a.color.constant == zrak::Vec3(0.25f, 0.5f, 0.75f));
+    CHECK(scene.textures.empty());
+  }
   zrak::Scene scene;
+  scene.strict = true;
   const std::string msg = zrak::test::input_error([&] { zrak::load_model(dir.file("m.obj"), scene); });
   CHECK_THAT(msg, Catch::Contains(dir.file("m.obj")));
+  CHECK_THAT(msg, Catch::Contains("material 'a'"));
   CHECK_THAT(msg, Catch::Contains("textures/nothing.png"));
+  CHECK_THAT(msg, Catch::Contains(dir.file("nothing.png")));  // the second place looked in
 }
 
-TEST_CASE("MTL: a corrupt texture is an InputError naming the texture file", "[scene]") {
+TEST_CASE("MTL: a corrupt texture keeps the constant, and is an InputError naming the file when strict", "[scene]") {
   zrak::test::TempDir dir;
   write_text(dir.file("bad.png"), "this is not a PNG");
-  write_text(dir.file("m.mtl"), "newmtl a\nmap_Kd bad.png\n");
+  write_text(dir.file("m.mtl"), "newmtl a\nmap_Kd bad.png\nmap_d bad.png\n");
   write_text(dir.file("m.obj"), quad_obj("m.mtl", "a"));
+  {
+    zrak::Scene scene;
+    zrak::load_model(dir.file("m.obj"), scene);
+    const zrak::Material& a = material_named(scene, "m.obj:a");
+    CHECK(a.color.texture == -1);
+    CHECK(a.kt.texture == -1);
+    CHECK(a.kt.constant.x == 0.0f);  // d = 1: opaque, as without map_d
+  }
   zrak::Scene scene;
+  scene.strict = true;
   const std::string msg = zrak::test::input_error([&] { zrak::load_model(dir.file("m.obj"), scene); });
   CHECK_THAT(msg, Catch::Contains("bad.png"));
+  CHECK_THAT(msg, Catch::Contains("material 'a'"));
+}
+
+TEST_CASE("Model textures: as written with backslashes as separators, then the bare name beside the model, any letter case",
+          "[scene]") {
+  zrak::test::TempDir dir;
+  std::filesystem::create_directories(dir.path() / "maps");
+  write_text(dir.file("Wood.bmp"), "x");
+  write_text(dir.file("maps/Stone.png"), "x");
+  const std::string model = dir.file("m.ms3d");
+  CHECK(zrak::find_model_texture(model, "Wood.bmp") == dir.file("Wood.bmp"));
+  CHECK(zrak::find_model_texture(model, "data/Wood.bmp") == dir.file("Wood.bmp"));   // MilkShape's Model.ms3d
+  CHECK(zrak::find_model_texture(model, ".\\wood.BMP") == dir.file("Wood.bmp"));    // Dophi.ms3d's .\dolphin.bmp
+  CHECK(zrak::find_model_texture(model, "C:\\art\\WOOD.bmp") == dir.file("Wood.bmp"));
+  CHECK(zrak::find_model_texture(model, "/nowhere/Wood.bmp") == dir.file("Wood.bmp"));
+  CHECK(zrak::find_model_texture(model, "maps\\stone.PNG") == dir.file("maps/Stone.png"));
+  std::string looked;
+  CHECK(zrak::find_model_texture(model, "maps/none.png", &looked).empty());
+  CHECK(looked == dir.file("maps/none.png") + ", then " + dir.file("none.png"));
+  CHECK(zrak::find_model_texture(model, "").empty());
+}
+
+TEST_CASE("Names that are not UTF-8 print with their odd bytes escaped, UTF-8 as it is", "[scene]") {
+  const std::string cacak = "\xC4\x8C" "a" "\xC4\x8D" "ak.png";  // Čačak
+  CHECK(zrak::printable_name(cacak) == cacak);
+  CHECK(zrak::printable_name("caf\xE9.png") == "caf\\xe9.png");   // Latin-1 é
+  CHECK(zrak::printable_name("a\nb") == "a\\x0ab");
+  CHECK(zrak::printable_name("\xC0\xAF") == "\\xc0\\xaf");       // an overlong '/'
+  CHECK(zrak::printable_name("\xED\xA0\x80") == "\\xed\\xa0\\x80");  // a surrogate
+  CHECK(zrak::printable_name("\xF0\x9F\x99\x82") == "\xF0\x9F\x99\x82");  // U+1F642
 }
 
 TEST_CASE("MTL: refraction with Ni <= 0 is an InputError", "[scene]") {
