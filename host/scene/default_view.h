@@ -19,7 +19,7 @@ struct ModelAxes {
 
 // By the file's extension: glTF +Y up, +Z front (its specification); OBJ, PLY and 3DS +Y up,
 // +Z front (Assimp turns 3DS's +Z up into +Y up and its front, −Y, into +Z); MS3D +Y up, −Z
-// front (MilkShape's front view looks along +Z).
+// front (the format has none: the jeep and the dwarf face −Z, other models +Z).
 ModelAxes model_axes(const std::string& path);
 
 // Where the camera stands: `azimuth` degrees from the front towards the model's right (the
