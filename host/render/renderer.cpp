@@ -424,6 +424,20 @@ void Renderer::Device::trace_batches(FrameWork& work, CameraRays& rays) {
   }
 }
 
+float resolve_scale(uint32_t samples) { return 1.0f / (ZK_FIXED_ONE * static_cast<float>(samples)); }
+
+std::vector<float> resolve_sums(const std::vector<int64_t>& sums, uint32_t samples) {
+  const float scale = resolve_scale(samples);
+  std::vector<float> rgb(sums.size());
+  for (size_t i = 0; i < sums.size(); ++i) rgb[i] = static_cast<float>(sums[i]) * scale;
+  return rgb;
+}
+
+std::vector<int64_t> Renderer::pixel_sums() const {
+  const Device& d = *devices_.front();
+  return d.sums_.size() > 0 ? d.sums_.download(d.cl_) : std::vector<int64_t>{};
+}
+
 std::vector<float> Renderer::draw(const RenderSettings& settings, bool clear_sums, zk_u32 resolve_samples,
                                   RenderStats* stats_out, const std::function<void(double)>& progress) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -504,7 +518,7 @@ std::vector<float> Renderer::draw(const RenderSettings& settings, bool clear_sum
     if (!sums.empty()) first.sums_.upload(first.cl_, sums);
   }
   Device& d = *devices_.front();
-  d.resolve_.set_args(static_cast<zk_u32>(pixels), resolve_samples, d.sums_, d.image_);
+  d.resolve_.set_args(static_cast<zk_u32>(pixels), resolve_scale(resolve_samples), d.sums_, d.image_);
   d.resolve_.run(d.cl_, pixels, 64, works.front().timed(Stage::kResolve));
   const std::vector<zk_f4> image = d.image_.download(d.cl_);
 

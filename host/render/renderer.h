@@ -25,6 +25,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <chrono>
 #include <functional>
 #include <memory>
@@ -72,6 +73,14 @@ struct RenderStats {
   std::vector<DeviceShare> devices;            // each device's share, in the renderer's order
 };
 
+// What resolve multiplies a pixel sum by for `samples` samples per pixel: 1 / (ZK_FIXED_ONE ×
+// samples), computed on the host (so that it is the same correctly rounded float whatever
+// the device's division).
+float resolve_scale(uint32_t samples);
+// The resolve stage on the host, bit for bit (float(sum) × resolve_scale, both correctly
+// rounded): linear RGB, 3 floats per pixel, from 3 sums per pixel.
+std::vector<float> resolve_sums(const std::vector<int64_t>& sums, uint32_t samples);
+
 class Renderer {
  public:
   // Bakes the static geometry and every sub-scene, builds their trees (once), uploads, and
@@ -113,6 +122,13 @@ class Renderer {
   // jitter, which only say how the samples are drawn), or when render() ran in between.
   // settings.first_sample and settings.jitter are ignored.
   std::vector<float> accumulate(const RenderSettings& settings, RenderStats* stats = nullptr);
+  // The pixel sums the last render() or accumulate() resolved (all devices' parts added): 3 per
+  // pixel (R, G, B), rows top to bottom, fixed point (ZK_FIXED_ONE per unit). resolve_sums()
+  // of them with that call's sample count is, bit for bit, the image it returned; sums of
+  // disjoint sample ranges add up (wrapping, as the atomics do) to the sums of their union
+  // (`zrak render --sums`, `zrak merge`; docs/zsum-format.md). Empty before the first frame.
+  std::vector<int64_t> pixel_sums() const;
+
   // The next accumulate() starts from sample 0.
   void reset_accumulation() { accumulated_ = 0; }
   // Samples per pixel in the last accumulate()'s image; 0 after a restart.

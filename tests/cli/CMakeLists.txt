@@ -311,3 +311,6 @@ zrak_cli_script("bench --scene --device 0,1: the stage table and the tiles per d
   ${ZRAK_BIN} ${PROJECT_SOURCE_DIR}/scenes/cornell_spheres.json 16,24 2 0,1)
 set_tests_properties("cli: bench --scene --device 0,1: the stage table and the tiles per device" PROPERTIES
   ENVIRONMENT "${ZRAK_TWO_DEVICES_ENV}")
+
+# Issue 14: .zsum slices, zrak merge, tools/zrak_farm.py on Dask.
+include(${CMAKE_CURRENT_SOURCE_DIR}/farm.cmake)

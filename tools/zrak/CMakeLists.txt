@@ -25,8 +25,13 @@ target_link_libraries(zrak_thesis_fps PUBLIC zrak_core)
 add_library(zrak_ray_file STATIC ray_file.cpp)
 target_link_libraries(zrak_ray_file PUBLIC zrak_core)
 
+# The .zsum pixel-sum slices (`zrak render --sums`, `zrak merge`): core only, for the host tests.
+add_library(zrak_zsum STATIC zsum.cpp)
+target_link_libraries(zrak_zsum PUBLIC zrak_core)
+
 add_executable(zrak main.cpp devices.cpp trace.cpp render.cpp animate.cpp bart.cpp frames.cpp bench.cpp bench_scene.cpp
-  bench_demos.cpp compare.cpp)
+  bench_demos.cpp compare.cpp slice.cpp merge.cpp)
+target_link_libraries(zrak PRIVATE zrak_zsum)
 target_link_libraries(zrak PRIVATE zrak_demos)
 target_link_libraries(zrak PRIVATE zrak_thesis_fps)
 target_link_libraries(zrak PRIVATE zrak_ray_file)

@@ -14,25 +14,36 @@
 #include "tools/zrak/commands.h"
 #include "tools/zrak/frames.h"
 #include "tools/zrak/progress.h"
+#include "tools/zrak/slice.h"
 
 namespace zrak::cli {
 
 int run_render_animation(const RenderOptions& o) {
   AnimatedScene a = load_animated_scene(o.input);
-  const RenderSettings settings = settings_for(a.scene, o);
+  const RenderSettings full = settings_for(a.scene, o);
+  const SampleSlice slice = parse_sample_slice(o.samples, full.samples_per_pixel);
+  const RenderSettings settings = slice_settings(full, slice);  // the whole render without --samples
+  if (!o.frames.empty() && !o.sums.empty())
+    throw Error("--sums writes one frame's pixel sums: not with --frames (give --time T)");
   const ClContexts devices(select_devices(o.device));
   Renderer renderer(devices.get(), a.scene);
   std::vector<float> rgb;
   if (o.frames.empty()) {  // --time T, or an AFF scene at 0 s
-    check_writable_path(o.out);
+    if (!o.out.empty()) check_writable_path(o.out);
+    if (!o.sums.empty()) check_writable_path(o.sums);
     const FrameTimes f = render_frame(a, renderer, settings, 0, o.time, &rgb);
-    write_image(o.out, settings.width, settings.height, rgb);
+    if (!o.out.empty()) write_image(o.out, settings.width, settings.height, rgb);
+    // After render_frame: the scene as the frame's time placed it.
+    if (!o.sums.empty()) write_slice_sums(o.sums, a.scene, full, slice, renderer, devices.names());
+    const std::string outputs = o.out.empty() ? o.sums : o.sums.empty() ? o.out : o.out + " and " + o.sums;
     std::printf("zrak render: %s at %.3f s → %s, %dx%d on %s: update %.2f ms, render %.1f ms\n", o.input.c_str(),
-                o.time, o.out.c_str(), settings.width, settings.height, devices.names().c_str(), f.update_ms(),
+                o.time, outputs.c_str(), settings.width, settings.height, devices.names().c_str(), f.update_ms(),
                 f.render_ms);
+    if (!o.samples.empty()) std::printf("  samples %u:%u of %u\n", slice.first, slice.end, slice.total);
     return 0;
   }
   if (!a.animated()) throw Error(o.input + ": nothing in it moves; --frames needs an AFF scene or a character");
+  if (o.out.empty()) throw Error("--frames writes images: give -o DIR/frame_%04d.png");
   const FrameRange range = parse_frames(o.frames, a.frame_count, o.input);
   create_parent_directory(frame_path(o.out, range.first));
   check_writable_path(frame_path(o.out, range.first));
@@ -48,6 +59,15 @@ int run_render_animation(const RenderOptions& o) {
                   "frame " + std::to_string(f));
   }
   print_summary(frames, ms_since(t0), false);
+  return 0;
+}
+
+int run_frames(const FramesOptions& o) {
+  set_read_root(o.root);
+  const AnimatedScene a = load_animated_scene(o.input);
+  if (!a.animated()) throw Error(o.input + ": nothing in it moves (one frame); render it with zrak render");
+  std::printf("%d frames, %.3f … %.3f s%s\n", a.frame_count, a.frame_time(0), a.frame_time(a.frame_count - 1),
+              a.aff ? ", BART (zrak bart)" : "");
   return 0;
 }
 

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "host/scene/scene.h"
 
@@ -24,6 +25,8 @@ struct RenderOptions {
   bool has_time = false;  // --time: one frame of an animated scene at `time` seconds
   double time = 0.0;
   std::string frames;     // --frames A:B (or all): a sequence, `out` a pattern with %d
+  std::string samples;    // --samples A:B: only samples A … B−1 of the --spp (tools/zrak/slice.h)
+  std::string sums;       // --sums FILE: the pixel sums as a .zsum slice (docs/zsum-format.md)
 };
 int run_render(const RenderOptions& o);
 // Scene settings with the options' overrides.
@@ -46,5 +49,19 @@ struct CompareOptions {
   std::string a, b;
 };
 int run_compare(const CompareOptions& o);
+
+// `zrak frames SCENE` (animate.cpp): how many frames an animated scene has, on one line
+// ("800 frames, 0.000 … 19.975 s"), for tools/zrak_farm.py's --frames all.
+struct FramesOptions {
+  std::string input, root;
+};
+int run_frames(const FramesOptions& o);
+
+// `zrak merge A.zsum B.zsum … -o OUT` (merge.cpp): slices of one render's samples into its image.
+struct MergeOptions {
+  std::vector<std::string> inputs;
+  std::string out;
+};
+int run_merge(const MergeOptions& o);
 
 }  // namespace zrak::cli

@@ -1,4 +1,4 @@
-// zrak — command-line entry: devices, render, bart, trace, compare, bench.
+// zrak — command-line entry: devices, render, merge, frames, bart, trace, compare, bench.
 #include <CLI/CLI.hpp>
 
 #include <charconv>
@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
   std::string render_size;
   CLI::App* render_cmd = app.add_subcommand("render", "Render a scene (Whitted: Phong, hard and soft shadows, reflection, refraction) into an image");
   render_cmd->add_option("input", render.input, "Scene (.json, an OBJ in the thesis's convention) or any model file")->required();
-  render_cmd->add_option("-o,--out", render.out, "Output image (.png, .exr, …)")->required();
+  render_cmd->add_option("-o,--out", render.out, "Output image (.png, .exr, …); optional with --sums");
   render_cmd->add_option("--size", render_size, "Image size WxH (or N for NxN); default: the scene's settings");
   render_cmd->add_option("--spp", render.spp, "Samples per pixel (anti-aliasing)")->check(CLI::Range(1, 65536));
   render_cmd->add_option("--area-samples", render.area_samples, "Shadow rays per area light (lights without their own count)")
@@ -61,6 +61,21 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--root", render.root,
                          "Read only files inside DIR: includes, models, textures elsewhere are refused (for scenes "
                          "from strangers)");
+  render_cmd->add_option("--samples", render.samples,
+                         "Render only samples A:B (B excluded) of the --spp, numbered as the whole render numbers them");
+  render_cmd->add_option("--sums", render.sums,
+                         "Write the pixel sums as a .zsum slice for `zrak merge` (docs/zsum-format.md)");
+
+  zrak::cli::FramesOptions frames_info;
+  CLI::App* frames_cmd = app.add_subcommand("frames", "Print how many frames an animated scene has (for tools/zrak_farm.py)");
+  frames_cmd->add_option("input", frames_info.input, "An AFF scene or a character")->required();
+  frames_cmd->add_option("--root", frames_info.root, "Read only files inside DIR");
+
+  zrak::cli::MergeOptions merge;
+  CLI::App* merge_cmd = app.add_subcommand(
+      "merge", "Add .zsum slices of one render's samples (render --samples A:B --sums) into its image");
+  merge_cmd->add_option("slices", merge.inputs, "The slices (.zsum), together every sample once")->required();
+  merge_cmd->add_option("-o,--out", merge.out, "Output image (.png, .exr, .pfm, …)")->required();
 
   zrak::cli::BartOptions bart;
   std::string bart_size;
@@ -137,6 +152,10 @@ int main(int argc, char** argv) {
                   << " (e.g. 1024x768)\n";
         return 2;
       }
+      if (render.out.empty() && render.sums.empty()) {
+        std::cerr << "zrak render: give -o OUT (an image), --sums FILE (a .zsum slice) or both\n";
+        return 2;
+      }
       render.has_time = time_opt->count() > 0;
       return zrak::cli::run_render(render);
     }
@@ -148,6 +167,8 @@ int main(int argc, char** argv) {
       return zrak::cli::run_bart(bart);
     }
     if (trace_cmd->parsed()) return zrak::cli::run_trace(trace);
+    if (merge_cmd->parsed()) return zrak::cli::run_merge(merge);
+    if (frames_cmd->parsed()) return zrak::cli::run_frames(frames_info);
     if (compare_cmd->parsed()) return zrak::cli::run_compare(compare);
     if (bench_cmd->parsed()) {
       if (bench_demos) {

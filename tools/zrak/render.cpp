@@ -13,6 +13,7 @@
 #include "tools/zrak/commands.h"
 #include "tools/zrak/device_shares.h"
 #include "tools/zrak/progress.h"
+#include "tools/zrak/slice.h"
 
 namespace zrak::cli {
 namespace {
@@ -40,14 +41,19 @@ int run_render(const RenderOptions& o) {
   // An AFF file is an animation even without --time: its frame at 0 s (or --time's).
   if (o.has_time || !o.frames.empty() || lower_extension(o.input) == ".aff") return run_render_animation(o);
   using Clock = std::chrono::steady_clock;
-  check_writable_path(o.out);
+  if (!o.out.empty()) check_writable_path(o.out);
+  if (!o.sums.empty()) check_writable_path(o.sums);
+  if (o.preview && (!o.sums.empty() || !o.samples.empty()))
+    throw Error("--preview draws no samples: not with --samples or --sums");
   const auto t0 = Clock::now();
   const Scene scene = load_scene(o.input);
   const auto t1 = Clock::now();
   const ClContexts devices(select_devices(o.device));
   const auto t_device = Clock::now();
 
-  const RenderSettings settings = settings_for(scene, o);
+  const RenderSettings full = settings_for(scene, o);
+  const SampleSlice slice = parse_sample_slice(o.samples, full.samples_per_pixel);
+  const RenderSettings settings = slice_settings(full, slice);  // the whole render without --samples
 
   if (o.preview) {
     if (devices.size() > 1) throw Error("--preview runs on one device: give --device one index or name");
@@ -65,7 +71,8 @@ int run_render(const RenderOptions& o) {
   const auto t2 = Clock::now();
   RenderStats stats;
   const std::vector<float> rgb = renderer.render(settings, &stats, [](double done) { show_progress(done); });
-  write_image(o.out, settings.width, settings.height, rgb);
+  if (!o.out.empty()) write_image(o.out, settings.width, settings.height, rgb);
+  if (!o.sums.empty()) write_slice_sums(o.sums, scene, full, slice, renderer, devices.names());
 
   const double device_ms = [&] {
     double sum = 0;
@@ -73,8 +80,11 @@ int run_render(const RenderOptions& o) {
     return sum;
   }();
   const size_t rays = stats.camera_rays + stats.secondary_rays + stats.shadow_rays;
-  std::printf("zrak render: %s → %s, %dx%d, %d spp, on %s\n", o.input.c_str(), o.out.c_str(), settings.width,
+  const std::string outputs = o.out.empty() ? o.sums : o.sums.empty() ? o.out : o.out + " and " + o.sums;
+  std::printf("zrak render: %s → %s, %dx%d, %d spp, on %s\n", o.input.c_str(), outputs.c_str(), settings.width,
               settings.height, settings.samples_per_pixel, devices.names().c_str());
+  if (!o.samples.empty())
+    std::printf("  samples %u:%u of %u\n", slice.first, slice.end, slice.total);
   const Renderer::SetupTimes& setup = renderer.setup_times();
   std::printf("  load %.1f ms, device %.1f ms, kernels %.1f ms, setup %.1f ms (bake %.1f, kd-trees %.1f, upload %.1f), "
               "frame %.1f ms in %d batch%s, %d shading chunk%s\n",
