@@ -219,6 +219,11 @@ def open_client(args):
         client = Client(cluster)
         client.wait_for_workers(1, timeout=args.wait)
         return client, cluster
+    # Forked from the driver, which has imported everything they need: 1 s to start two workers
+    # on this project's loaded 2-core machines, where Dask's default (spawn: a fresh Python
+    # importing Dask again) took 7 s. The nanny forks a worker that died again the same way.
+    import dask
+    dask.config.set({"distributed.worker.multiprocessing-method": "fork"})
     cluster = LocalCluster(n_workers=args.local, threads_per_worker=1, processes=True, host="127.0.0.1",
                            scheduler_port=0, dashboard_address=None, silence_logs=40)
     return Client(cluster), cluster
@@ -461,11 +466,10 @@ def main(argv):
         p.error("--local N: N must be at least 1")
     if getattr(args, "chunk", 1) < 1:
         p.error("--chunk N: N must be at least 1")
-    try:
-        import distributed  # noqa: F401
-    except ImportError:
-        print("zrak_farm.py: error: Dask's distributed is not installed (Debian: python3-distributed, "
-              "tools/install-deps.sh); run this with /usr/bin/python3", file=sys.stderr)
+    import importlib.util
+    if importlib.util.find_spec("distributed") is None:  # imported only when there are tasks (seconds)
+        print("zrak_farm.py: error: Dask's distributed is not installed for %s (Debian: python3-distributed, "
+              "tools/install-deps.sh; it runs under /usr/bin/python3)" % sys.executable, file=sys.stderr)
         return 1
     try:
         return cmd_render(args) if args.mode == "render" else cmd_still(args)

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # farm_test.sh MODE PYTHON FARM ZRAK SCENE REF DIR: tools/zrak_farm.py on a local Dask
 # cluster of 2 worker processes on 127.0.0.1 (tests/cli/farm.cmake registers one test per MODE).
-# - frames: BART's Kitchen, frames 0:11 at 64x64 in tasks of 2 frames, into DIR: every
+# - frames: BART's Kitchen, frames 0:11 at 64x64 in tasks of 3 frames, into DIR: every
 #   frame_NNNN.png has the bytes of `zrak bart --frames 0:11 --size 64x64 --out REF`'s, the
 #   manifest lists the 12 frames with their SHA-256, nothing else is left in DIR, and the
 #   table has a row per worker and the speed-up;
@@ -14,7 +14,7 @@
 set -uo pipefail
 source "$(dirname "$0")/lib.sh"
 mode=$1; python=$2; farm=$3; zrak=$4; scene=$5; ref=$6; dir=$7
-"$python" -c "import distributed" 2>/dev/null ||
+"$python" -c "import importlib.util, sys; sys.exit(importlib.util.find_spec('distributed') is None)" ||
   fail "$python cannot import Dask's distributed: install python3-distributed (tools/install-deps.sh)"
 
 check_frames() {  # DIR: frames 0..11 equal to REF's, the manifest has exactly them
@@ -36,14 +36,14 @@ case $mode in
 frames|kill)
   rm -rf "$dir"
   [ "$mode" = kill ] && export ZRAK_FARM_TEST_KILL_ONCE=$dir.kill-marker && rm -f "$ZRAK_FARM_TEST_KILL_ONCE"
-  out=$("$python" "$farm" render "$scene" --frames 0:11 --size 64x64 --chunk 2 --local 2 --zrak "$zrak" \
+  out=$("$python" "$farm" render "$scene" --frames 0:11 --size 64x64 --chunk 3 --local 2 --zrak "$zrak" \
         --out "$dir" 2>&1) || fail "zrak_farm.py render exited $?: $out"
   echo "$out"
-  grep -q "6 tasks (12 frames) on 2 workers" <<<"$out" || fail "it does not say '6 tasks (12 frames) on 2 workers'"
+  grep -q "4 tasks (12 frames) on 2 workers" <<<"$out" || fail "it does not say '4 tasks (12 frames) on 2 workers'"
   check_frames "$dir"
   grep -Eq "speed-up over one worker [0-9.]+×" <<<"$out" || fail "no speed-up line"
   rows=$(awk 'NR > 1' "$dir/farm-tasks.csv" | wc -l)
-  [ "$rows" -eq 6 ] || fail "farm-tasks.csv has $rows tasks, expected 6"
+  [ "$rows" -eq 4 ] || fail "farm-tasks.csv has $rows tasks, expected 4"
   dup=$(awk -F, 'NR > 1 { print $1 }' "$dir/farm-tasks.csv" | sort | uniq -d)
   [ -z "$dup" ] || fail "tasks finished twice: $dup"
   if [ "$mode" = kill ]; then
@@ -56,7 +56,7 @@ frames|kill)
 rerun)
   [ -f "$dir/farm-manifest.json" ] || fail "no earlier run in $dir (the frames test makes it)"
   before=$(cd "$dir" && stat -c '%n %Y %s' * | sort)
-  out=$("$python" "$farm" render "$scene" --frames 0:11 --size 64x64 --chunk 2 --local 2 --zrak "$zrak" \
+  out=$("$python" "$farm" render "$scene" --frames 0:11 --size 64x64 --chunk 3 --local 2 --zrak "$zrak" \
         --out "$dir" 2>&1) || fail "the rerun exited $?: $out"
   echo "$out"
   grep -q "all 12 frames (0:11) are complete" <<<"$out" || fail "the rerun does not say all 12 frames are complete"

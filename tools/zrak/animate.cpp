@@ -19,12 +19,12 @@
 namespace zrak::cli {
 
 int run_render_animation(const RenderOptions& o) {
+  if (!o.frames.empty() && !o.sums.empty())
+    throw Error("--sums writes one frame's pixel sums: not with --frames (give --time T)");
   AnimatedScene a = load_animated_scene(o.input);
   const RenderSettings full = settings_for(a.scene, o);
   const SampleSlice slice = parse_sample_slice(o.samples, full.samples_per_pixel);
   const RenderSettings settings = slice_settings(full, slice);  // the whole render without --samples
-  if (!o.frames.empty() && !o.sums.empty())
-    throw Error("--sums writes one frame's pixel sums: not with --frames (give --time T)");
   const ClContexts devices(select_devices(o.device));
   Renderer renderer(devices.get(), a.scene);
   std::vector<float> rgb;
