@@ -15,6 +15,8 @@ target_link_libraries(zrak_host_tests PRIVATE zrak_animated zrak_device zrak_acc
 target_link_libraries(zrak_host_tests PRIVATE zrak_demo_input)
 # The thesis's FPS table `zrak bench --demos` prints beside its own (tests/host/tools/).
 target_link_libraries(zrak_host_tests PRIVATE zrak_thesis_fps)
+# The .zsum slices of `zrak render --sums` and `zrak merge` (tests/host/tools/zsum_test.cpp).
+target_link_libraries(zrak_host_tests PRIVATE zrak_zsum)
 target_include_directories(zrak_host_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(zrak_host_tests PRIVATE ${ZRAK_TEST_DEFS})
 # --warn NoTests: a CTest entry whose name matches no test case fails instead of passing
