@@ -4,6 +4,8 @@
 # otherwise it prints the one command to run and fails.
 # is needed only because OpenImageIO's CMake package refers to its binaries. oclgrind: the
 # strict simulated OpenCL device the tests run every kernel on (tests/cli/oclgrind_test.sh).
+# python3-distributed: Dask, which tools/zrak_farm.py spreads frames and samples over
+# (tests/cli/farm.cmake runs it on a local cluster, under Debian's /usr/bin/python3).
 set -euo pipefail
 
 packages=(
@@ -14,6 +16,7 @@ packages=(
   libglfw3-dev libimgui-dev
   xvfb xauth libgl1-mesa-dri libglx-mesa0 openimageio-tools fonts-dejavu-core
   oclgrind
+  python3-distributed
 )
 # `install-deps.sh fuzz` (make fuzz): also clang-15, whose libclang-common-15-dev has libFuzzer.
 if [ "${1:-}" = "fuzz" ]; then

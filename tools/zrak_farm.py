@@ -318,7 +318,12 @@ def cmd_render(args):
     zrak = os.path.abspath(args.zrak)
     scene = os.path.abspath(args.scene)
     out_dir = os.path.abspath(args.out)
-    info = zrak_output(zrak, ["frames", scene])
+    try:
+        info = zrak_output(zrak, ["frames", scene])
+    except FarmError as e:
+        if "nothing in it moves" in str(e):
+            raise FarmError("%s; for one image in slices of samples: zrak_farm.py still" % e)
+        raise
     m = re.match(r"(\d+) frames", info)
     if not m:
         raise FarmError("zrak frames %s: unexpected answer '%s'" % (scene, info.strip()))
