@@ -296,8 +296,11 @@ def report(results, wall, work_dir, out_dir, what):
         print("retried (a worker died or zrak failed): %s" % ", ".join(
             "%s ×%d" % (k, attempts[k]) for k in retried))
     if wall > 0 and results:
-        print("wall %.2f s; the tasks' work %.2f s: speed-up over one worker %.2f× on %d worker%s" % (
-            wall, busy, busy / wall, len(per), "" if len(per) == 1 else "s"))
+        # One worker would have run the same tasks one after the other: their summed time. That
+        # holds where workers share no cores; workers on one machine slow each other's tasks
+        # down, and the figure then overstates the gain (README, "Render farm": measured).
+        print("wall %.2f s; the tasks' work %.2f s: speed-up over one worker %.2f× on %d worker%s "
+              "(where the workers share no cores)" % (wall, busy, busy / wall, len(per), "" if len(per) == 1 else "s"))
     with open(os.path.join(out_dir, TASKS_CSV), "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(["task", "worker", "host", "pid", "start", "end", "seconds", "setup_ms", "outputs", "attempts"])
