@@ -22,10 +22,12 @@
 #include "lib/texture.cl"
 #include "lib/material.cl"
 #include "lib/rng.cl"
+#include "lib/nonopaque.cl"
 
 #include "stages/reorder_rays.cl"
 #include "stages/intersect_closest.cl"
 #include "stages/intersect_any.cl"
+#include "stages/intersect_nonopaque.cl"
 #include "stages/generate_camera_rays.cl"
 #include "stages/shade_surface.cl"
 #include "stages/accumulate.cl"

@@ -238,6 +238,7 @@ DevFrame flatten_frame(const RenderSettings& settings, const PinholeCamera& came
   frame.min_weight = settings.min_weight;
   frame.first_sample = static_cast<zk_u32>(std::max(0, settings.first_sample));
   frame.jitter = settings.jitter || settings.samples_per_pixel > 1 || settings.first_sample > 0 ? 1u : 0u;
+  frame.shadow_mode = settings.shadows == ShadowMode::kFiltered ? ZK_SHADOWS_FILTERED : ZK_SHADOWS_OPAQUE;
   return frame;
 }
 

@@ -50,6 +50,8 @@ RayTracer::RayTracer(ClContext& cl, const std::vector<SubSceneAccel>& sub_scenes
       program_(cl.program(packet_width_, kd_stack_)),
       closest_kernel_(program_, "intersect_closest"),
       any_kernel_(program_, "intersect_any"),
+      closest_masked_kernel_(program_, "intersect_closest_masked"),
+      filtered_kernel_(program_, "intersect_filtered"),
       keys_kernel_(program_, "ray_keys"),
       offsets_kernel_(program_, "key_offsets"),
       scatter_kernel_(program_, "scatter_order"),
@@ -154,6 +156,27 @@ void RayTracer::enqueue_occluded(const ClBuffer<DevRay>& rays, zk_u32 count, ClB
   any_kernel_.set_args(rays, occluded, count, tlas_nodes_, instances_, nodes_, leaf_primitives_, ordered, order_,
                        collect_stats_, lane_stats_);
   launch(any_kernel_, count, done);
+}
+
+void RayTracer::enqueue_closest_masked(const ClBuffer<DevRay>& rays, zk_u32 count, ClBuffer<DevHit>& hits,
+                                       const Surfaces& s, cl_event* done, Order order, const EventSink& sort_event) {
+  const zk_u32 ordered = enqueue_sort(rays, count, order, sort_event);
+  closest_masked_kernel_.set_args(rays, hits, count, tlas_nodes_, instances_, nodes_, leaf_primitives_, ordered, order_,
+                                  collect_stats_, lane_stats_, s.positions, s.uvs, s.triangles, s.spheres,
+                                  s.prim_material, s.materials, s.textures, s.texels,
+                                  static_cast<zk_u32>(instance_records_.size()));
+  launch(closest_masked_kernel_, count, done);
+}
+
+void RayTracer::enqueue_filtered(const ClBuffer<DevRay>& rays, zk_u32 count, ClBuffer<zk_u32>& occluded,
+                                 ClBuffer<DevShadowInfo>& shadow_info, zk_u32 transmission, const Surfaces& s,
+                                 cl_event* done, Order order, const EventSink& sort_event) {
+  const zk_u32 ordered = enqueue_sort(rays, count, order, sort_event);
+  filtered_kernel_.set_args(rays, occluded, count, tlas_nodes_, instances_, nodes_, leaf_primitives_, ordered, order_,
+                            collect_stats_, lane_stats_, s.positions, s.uvs, s.triangles, s.spheres, s.prim_material,
+                            s.materials, s.textures, s.texels, static_cast<zk_u32>(instance_records_.size()),
+                            shadow_info, transmission);
+  launch(filtered_kernel_, count, done);
 }
 
 void RayTracer::set_lane_stats(bool on) {

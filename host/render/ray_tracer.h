@@ -86,6 +86,27 @@ class RayTracer {
   void enqueue_occluded(const ClBuffer<DevRay>& rays, zk_u32 count, ClBuffer<zk_u32>& occluded, cl_event* done,
                         Order order = Order::kAsGiven, const EventSink& sort_event = {});
 
+  // The same for scenes with surfaces a ray may pass (kernels/stages/intersect_nonopaque.cl),
+  // which also read the shading data: closest hits past alpha-MASK cut-outs; and shadow rays
+  // past cut-outs and, with `transmission` 1 (filtered shadows), through transmitting
+  // surfaces, each ray's shadow_info contribution scaled by the fraction that gets through.
+  struct Surfaces {
+    const ClBuffer<zk_f4>& positions;
+    const ClBuffer<Vec2>& uvs;
+    const ClBuffer<glm::uvec4>& triangles;
+    const ClBuffer<zk_f4>& spheres;
+    const ClBuffer<zk_u32>& prim_material;
+    const ClBuffer<DevMaterial>& materials;
+    const ClBuffer<DevTexture>& textures;
+    const ClBuffer<float>& texels;
+  };
+  void enqueue_closest_masked(const ClBuffer<DevRay>& rays, zk_u32 count, ClBuffer<DevHit>& hits,
+                              const Surfaces& surfaces, cl_event* done, Order order = Order::kAsGiven,
+                              const EventSink& sort_event = {});
+  void enqueue_filtered(const ClBuffer<DevRay>& rays, zk_u32 count, ClBuffer<zk_u32>& occluded,
+                        ClBuffer<DevShadowInfo>& shadow_info, zk_u32 transmission, const Surfaces& surfaces,
+                        cl_event* done, Order order = Order::kAsGiven, const EventSink& sort_event = {});
+
   // How full the packets were (CPU packet traversal; all zero at packet width 1): summed over
   // the launches since set_lane_stats(true), which zeroes them. Off by default (the counts
   // cost a few atomics per work item).
@@ -106,6 +127,7 @@ class RayTracer {
   Program& program_;
   Kernel closest_kernel_;
   Kernel any_kernel_;
+  Kernel closest_masked_kernel_, filtered_kernel_;
   Kernel keys_kernel_, offsets_kernel_, scatter_kernel_;  // the ray sort
   ClBuffer<zk_u32> sort_counts_, order_;
   ClBuffer<uint16_t> sort_keys_;

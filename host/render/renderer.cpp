@@ -84,6 +84,9 @@ const char* stage_name(Stage s) {
 
 struct Renderer::FrameWork {
   DevFrame frame{};
+  // Kernels for surfaces rays may pass (intersect_nonopaque.cl), only where the scene has any:
+  // closest hits past cut-outs; shadow rays past cut-outs or through transmitting surfaces.
+  bool masked = false, passable_shadows = false;
   size_t shadows_per_ray = 0;  // shadow rays one path ray may spawn
   size_t capacity = 0;         // rays per path queue
   size_t shadow_capacity = 0;  // rays in the shadow queue
@@ -211,6 +214,10 @@ Renderer::Renderer(const std::vector<ClContext*>& devices, const Scene& scene, i
       camera_(scene.camera),
       light_records_(flatten_lights(scene.lights, scene.source)),
       material_count_(scene.materials.size()),
+      has_mask_(std::any_of(scene.materials.begin(), scene.materials.end(),
+                            [](const Material& m) { return m.alpha_mode == AlphaMode::kMask; })),
+      has_transmission_(std::any_of(scene.materials.begin(), scene.materials.end(),
+                                    [](const Material& m) { return m.kt.constant.x > 0.0f; })),
       geometry_(timed(&setup_times_.bake_ms, [&] { return bake_all(scene); })) {
   ZK_ASSERT(!devices.empty(), "a renderer needs a device");
   std::chrono::steady_clock::time_point trees_built;
@@ -242,8 +249,14 @@ void Renderer::Device::trace_depth(FrameWork& work, zk_u32 depth, zk_u32 count) 
   PathQueue& queue = queues_[depth];
   PathQueue& next = queues_[depth + 1];
   const RayTracer::EventSink sort_event = [&work] { return work.timed(Stage::kReorderRays); };
-  tracer_.enqueue_closest(queue.rays, count, queue.hits, work.timed(Stage::kIntersectClosest),
-                          depth > 0 ? secondary_order_ : RayTracer::Order::kAsGiven, sort_event);
+  const RayTracer::Surfaces surfaces{positions_, uvs_, triangles_, spheres_, prim_material_,
+                                     materials_, textures_, texels_};
+  const RayTracer::Order order = depth > 0 ? secondary_order_ : RayTracer::Order::kAsGiven;
+  if (work.masked)
+    tracer_.enqueue_closest_masked(queue.rays, count, queue.hits, surfaces, work.timed(Stage::kIntersectClosest), order,
+                                   sort_event);
+  else
+    tracer_.enqueue_closest(queue.rays, count, queue.hits, work.timed(Stage::kIntersectClosest), order, sort_event);
   const size_t children = work.children(depth);
   size_t chunk = children > 0 ? work.capacity / children : work.capacity;
   if (work.shadows_per_ray > 0) chunk = std::min(chunk, work.shadow_capacity / work.shadows_per_ray);
@@ -264,8 +277,13 @@ void Renderer::Device::trace_depth(FrameWork& work, zk_u32 depth, zk_u32 count) 
     ZK_ASSERT(counts.shadow_rays <= work.shadow_capacity && counts.next_rays <= (end - first) * children,
               "a ray queue overflowed");
     if (counts.shadow_rays > 0) {
-      tracer_.enqueue_occluded(shadow_rays_, counts.shadow_rays, occluded_, work.timed(Stage::kIntersectAny),
-                               secondary_order_, sort_event);
+      if (work.passable_shadows)
+        tracer_.enqueue_filtered(shadow_rays_, counts.shadow_rays, occluded_, shadow_info_,
+                                 work.frame.shadow_mode == ZK_SHADOWS_FILTERED ? 1u : 0u, surfaces,
+                                 work.timed(Stage::kIntersectAny), secondary_order_, sort_event);
+      else
+        tracer_.enqueue_occluded(shadow_rays_, counts.shadow_rays, occluded_, work.timed(Stage::kIntersectAny),
+                                 secondary_order_, sort_event);
       accumulate_.set_args(counts.shadow_rays, shadow_info_, occluded_, sums_);
       accumulate_.run(cl_, counts.shadow_rays, 64, work.timed(Stage::kAccumulate));
     }
@@ -443,6 +461,8 @@ std::vector<float> Renderer::draw(const RenderSettings& settings, bool clear_sum
   std::vector<FrameWork> works(device_count);
   for (FrameWork& work : works) {
     work.frame = frame;
+    work.masked = has_mask_;
+    work.passable_shadows = has_mask_ || (frame.shadow_mode == ZK_SHADOWS_FILTERED && has_transmission_);
     for (const DevLight& l : light_records_) work.shadows_per_ray += zk_light_shadow_rays(l, frame.area_samples);
   }
   const std::vector<zk_u32> pixel_order = tile_order(width, height, settings.tile_size);

@@ -147,6 +147,8 @@ class Renderer {
   std::vector<DevLight> light_records_;
   std::vector<InstancePlacement> placements_;  // as last given to set_instances
   size_t material_count_ = 0;
+  // Materials rays may pass (kernels/lib/nonopaque.cl): alpha-MASK cut-outs; kt > 0 somewhere.
+  bool has_mask_ = false, has_transmission_ = false;
   SetupTimes setup_times_;  // before geometry_: its initializer fills it
   std::vector<SceneGeometry> geometry_;  // static, then each sub-scene (released once uploaded)
   std::vector<KdBuildStats> tree_stats_;

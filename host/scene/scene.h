@@ -118,6 +118,10 @@ struct Camera {
 Camera camera_framing(const Bounds3& bounds, const Vec3& forward = Vec3(0.0f, 0.0f, -1.0f),
                       float fov_y_degrees = 45.0f);
 
+// What a transmitting surface (kt > 0) does to shadow rays: lets light through, times kt and
+// its medium's absorption (filtered, as Tachyon and POV-Ray), or blocks it (opaque, the thesis).
+enum class ShadowMode { kOpaque, kFiltered };
+
 struct RenderSettings {
   int width = 640, height = 480;
   int samples_per_pixel = 1;
@@ -131,6 +135,7 @@ struct RenderSettings {
   uint32_t seed = 0;
   int first_sample = 0;          // progressive rendering: this frame draws samples first_sample …
   bool jitter = false;           // jitter even one sample per pixel (always with more than one)
+  ShadowMode shadows = ShadowMode::kFiltered;
 };
 
 // --- Moving content (docs/architecture.md, "Moving content") ---------------------------

@@ -156,7 +156,7 @@ class SceneLoader {
 
   static void read_settings(const Node& s, RenderSettings& out) {
     s.expect_object({"size", "spp", "depth", "area_samples", "glossy_samples", "tile", "ambient",
-                     "background", "seed", "min_weight"});
+                     "background", "seed", "min_weight", "shadows"});
     if (s.has("size")) {
       const Node size = s["size"];
       if (!size.v->is_array() || size.v->size() != 2)
@@ -172,6 +172,12 @@ class SceneLoader {
     if (s.has("ambient")) out.ambient = s["ambient"].rgb();
     if (s.has("background")) out.background = s["background"].rgb();
     if (s.has("seed")) out.seed = static_cast<uint32_t>(s["seed"].integer(0, 4294967295LL));
+    if (s.has("shadows")) {
+      const std::string mode = s["shadows"].string();
+      if (mode == "filtered") out.shadows = ShadowMode::kFiltered;
+      else if (mode == "opaque") out.shadows = ShadowMode::kOpaque;
+      else s["shadows"].fail(unknown_name("shadow mode", mode, {"filtered", "opaque"}));
+    }
     if (s.has("min_weight")) {
       out.min_weight = s["min_weight"].number_min(0.0f);
       if (out.min_weight >= 1.0f) s["min_weight"].fail("must be < 1 (every ray would stop at once)");
@@ -255,7 +261,8 @@ class SceneLoader {
       const Node m = list[name];
       if (material_file_.count(name))
         m.fail("material '" + name + "' is already defined in " + material_file_[name]);
-      m.expect_object({"color", "kd", "ks", "shininess", "kr", "gloss", "kt", "ior", "absorption"});
+      m.expect_object({"color", "kd", "ks", "shininess", "kr", "gloss", "kt", "ior", "absorption", "alpha",
+                       "alpha_mode", "alpha_cutoff"});
       Material mat;
       mat.name = name;
       const auto at_least_0 = [](const Node& c, const Vec3& v) {
@@ -268,6 +275,15 @@ class SceneLoader {
       if (m.has("kr")) mat.kr = param(m["kr"], false, at_least_0);
       if (m.has("kt")) mat.kt = param(m["kt"], false, at_least_0);
       if (m.has("absorption")) mat.absorption = param(m["absorption"], true, at_least_0);
+      if (m.has("alpha")) mat.alpha = param(m["alpha"], false, at_least_0);
+      if (m.has("alpha_mode")) {
+        const std::string mode = m["alpha_mode"].string();
+        if (mode == "opaque") mat.alpha_mode = AlphaMode::kOpaque;
+        else if (mode == "mask") mat.alpha_mode = AlphaMode::kMask;
+        else if (mode == "blend") mat.alpha_mode = AlphaMode::kBlend;
+        else m["alpha_mode"].fail(unknown_name("alpha mode", mode, {"opaque", "mask", "blend"}));
+      }
+      if (m.has("alpha_cutoff")) mat.alpha_cutoff = m["alpha_cutoff"].number_min(0.0f);
       if (m.has("gloss"))
         mat.gloss = param(m["gloss"], false, [](const Node& c, const Vec3& v) {
           if (!(v.x >= 0 && v.x < 90)) c.fail("a gloss angle is in degrees, 0 <= angle < 90; found " + c.v->dump());

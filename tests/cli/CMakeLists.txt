@@ -173,6 +173,8 @@ endif()
 # zrak compare on PFM renders (tools/zrak/compare.cpp): no OpenImageIO, exact differences.
 zrak_cli_script("compare: the largest difference, the pixels differing, size and read errors" compare_test.sh
   ${ZRAK_BIN} ${PROJECT_SOURCE_DIR}/scenes/cornell_spheres.json ${CMAKE_CURRENT_BINARY_DIR}/compare)
+zrak_cli_script("render --shadows: filtered by default, opaque darker, a bad value one error" shadows_test.sh
+  ${ZRAK_BIN} ${PROJECT_SOURCE_DIR}/scenes/glass_shadow/glass_shadow.json ${CMAKE_CURRENT_BINARY_DIR}/shadows)
 # tools/gpu-check.sh (issue 12): a bundle of this build, run on PoCL in its quick mode (~20 s on
 # 2 cores, most of it gzip packing and unpacking the ~100 MiB payload).
 zrak_cli_script("gpu-check: the bundle fits 60 MiB, runs every step on PoCL, lists devices from a clean directory"

@@ -20,6 +20,7 @@ struct RenderOptions {
   // Negative: the scene's settings.
   int spp = -1, area_samples = -1, glossy_samples = -1, depth = -1, tile = -1;
   long long seed = -1;
+  std::string shadows;   // --shadows filtered|opaque ("" the scene's settings)
   bool preview = false;  // colour × |N·V| only (host/render/preview.h)
   bool has_time = false;  // --time: one frame of an animated scene at `time` seconds
   double time = 0.0;

@@ -49,6 +49,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1024));
   render_cmd->add_option("--tile", render.tile, "Tile size in pixels")->check(CLI::Range(8, 1024));
   render_cmd->add_option("--seed", render.seed, "Random seed")->check(CLI::Range(0LL, 4294967295LL));
+  render_cmd->add_option("--shadows", render.shadows,
+                         "Shadow rays through transmitting surfaces (kt > 0): filtered by kt and absorption, or "
+                         "blocked as by opaque ones (default: the scene's settings, else filtered)")
+      ->check(CLI::IsMember({"filtered", "opaque"}));
   render_cmd->add_flag("--preview", render.preview, "Material colour × |N·V| only, no lights");
   CLI::Option* time_opt = render_cmd->add_option("--time", render.time,
       "Animated scenes (AFF, characters): render the frame at T seconds")->check(kFinite);

@@ -32,6 +32,7 @@ RenderSettings settings_for(const Scene& scene, const RenderOptions& o) {
   if (o.depth >= 0) settings.max_depth = o.depth;
   if (o.tile > 0) settings.tile_size = o.tile;
   if (o.seed >= 0) settings.seed = static_cast<uint32_t>(o.seed);
+  if (!o.shadows.empty()) settings.shadows = o.shadows == "opaque" ? ShadowMode::kOpaque : ShadowMode::kFiltered;
   return settings;
 }
 

@@ -708,3 +708,43 @@ TEST_CASE("scene json: scenes/instances/instances.json loads", "[scene]") {
   REQUIRE(s.lights.size() == 1);
   CHECK(s.lights[0].type == zrak::LightType::kRectangle);
 }
+
+TEST_CASE("scene json: shadow mode and alpha cut-outs", "[scene]") {
+  TempDir dir;
+  CHECK(load_text(dir, "{}").settings.shadows == zrak::ShadowMode::kFiltered);  // the default
+  CHECK(load_text(dir, R"({"settings": {"shadows": "opaque"}})").settings.shadows == zrak::ShadowMode::kOpaque);
+  CHECK(load_text(dir, R"({"settings": {"shadows": "filtered"}})").settings.shadows ==
+        zrak::ShadowMode::kFiltered);
+  zrak::write_image(dir.file("alpha.png"), 2, 1, {0, 0, 0, 1, 1, 1});
+  const Scene s = load_text(dir, R"({"materials": {
+      "leaf": {"alpha": {"texture": "alpha.png", "value": 0.8}, "alpha_mode": "mask", "alpha_cutoff": 0.3},
+      "veil": {"alpha": 0.4, "alpha_mode": "blend"},
+      "plain": {"color": 0.5}}})");
+  REQUIRE(s.materials.size() == 4);
+  const auto find = [&](const std::string& name) {
+    for (const auto& m : s.materials)
+      if (m.name == name) return m;
+    FAIL("no material " << name);
+    return zrak::Material{};
+  };
+  const zrak::Material leaf = find("leaf"), veil = find("veil"), plain = find("plain");
+  CHECK(leaf.alpha_mode == zrak::AlphaMode::kMask);
+  CHECK(leaf.alpha_cutoff == Approx(0.3));
+  CHECK(leaf.alpha.constant.x == Approx(0.8));
+  REQUIRE(leaf.alpha.texture >= 0);
+  CHECK(s.textures[static_cast<size_t>(leaf.alpha.texture)].channels == 1);  // a scalar map
+  CHECK(veil.alpha_mode == zrak::AlphaMode::kBlend);
+  CHECK(veil.alpha.constant.x == Approx(0.4));
+  CHECK(plain.alpha_mode == zrak::AlphaMode::kOpaque);  // the defaults
+  CHECK(plain.alpha_cutoff == 0.5f);
+  CHECK(plain.alpha.constant.x == 1.0f);
+
+  CHECK_THAT(scene_error(R"({"settings": {"shadows": "soft"}})"),
+             Contains("settings.shadows: unknown shadow mode 'soft'"));
+  CHECK_THAT(scene_error(R"({"settings": {"shadows": 1}})"), Contains("settings.shadows: expected a string"));
+  CHECK_THAT(scene_error(R"({"materials": {"m": {"alpha_mode": "clip"}}})"),
+             Contains("materials.m.alpha_mode: unknown alpha mode 'clip'"));
+  CHECK_THAT(scene_error(R"({"materials": {"m": {"alpha_cutoff": -0.5}}})"),
+             Contains("materials.m.alpha_cutoff: must be >= 0"));
+  CHECK_THAT(scene_error(R"({"materials": {"m": {"alpha": -1}}})"), Contains("materials.m.alpha: must be >= 0"));
+}
