@@ -60,19 +60,22 @@ inline ZkCrossing zk_crossing(ZK_SURFACE_ARGS, __global const DevInstance* insta
   return c;
 }
 
+/* Whether hit h of a ray is no hit (a cut-out): then *ray's tmin moves past it and 1 is
+ * returned, or, when nothing of the ray is left past it, h becomes a miss and 0 is returned. */
+inline int zk_pass_cut_out(ZK_SURFACE_ARGS, __global const DevInstance* instances, DevRay* ray, DevHit* h) {
+  if (h->id == ZK_MISS || zk_crossing(ZK_SURFACE_PASS, instances, *h, ray->org_tmin.xyz, ray->dir_tmax.xyz, 0).present)
+    return 0;
+  ray->org_tmin.w = nextafter(h->t, INFINITY);
+  if (ray->org_tmin.w <= ray->dir_tmax.w) return 1;
+  h->t = ray->dir_tmax.w, h->id = ZK_MISS, h->u = h->v = 0.0f;
+  return 0;
+}
+
 /* The ray's closest hit past its cut-outs, given `h`, its closest hit over [tmin, tmax]. */
 inline DevHit zk_closest_present(ZK_SURFACE_ARGS, __global const DevTlasNode* tlas, __global const DevInstance* instances,
                                  __global const DevKdNode* nodes, __global const DevPrimitive* leaves, DevRay ray,
                                  DevHit h) {
-  while (h.id != ZK_MISS) {
-    if (zk_crossing(ZK_SURFACE_PASS, instances, h, ray.org_tmin.xyz, ray.dir_tmax.xyz, 0).present) break;
-    ray.org_tmin.w = nextafter(h.t, INFINITY);
-    if (!(ray.org_tmin.w <= ray.dir_tmax.w)) {
-      h.t = ray.dir_tmax.w, h.id = ZK_MISS, h.u = h.v = 0.0f;
-      break;
-    }
-    h = zk_scene_traverse(tlas, instances, nodes, leaves, ray, 0);
-  }
+  while (zk_pass_cut_out(ZK_SURFACE_PASS, instances, &ray, &h)) h = zk_scene_traverse(tlas, instances, nodes, leaves, ray, 0);
   return h;
 }
 
@@ -81,39 +84,76 @@ inline float3 zk_absorb(float3 sigma, float d) {
   return select((float3)(1.0f), exp(-sigma * d), isgreater(sigma, (float3)(0.0f)));
 }
 
-/* The fraction of light a shadow ray brings over [tmin, tmax], given `first`, any hit of it
- * (the any-hit traversal's; ZK_MISS: nothing on it). With `transmission` 0 every surface but a
- * cut-out blocks it; else each transmitting surface passed multiplies it by its kt, and each
- * stretch inside a medium by exp(-σ·d), d the distance from entering to leaving it. The
- * medium at the origin is the one the ray first leaves, if it leaves one before it enters
- * one (the origin was inside it); else air. 0: blocked. */
+/* A shadow ray's walk through what it passes, hit by hit in order of t (zk_transmittance). */
+typedef struct ZkShadowWalk {
+  float3 trans; /* the fraction of light through so far */
+  float3 sigma; /* the medium the ray is in */
+  float t_prev; /* where it entered that medium (or the ray's tmin) */
+  int crossed;  /* 1 once it passed a surface */
+} ZkShadowWalk;
+
+/* Whether a shadow ray needs the walk, given `first`, any hit of it (the any-hit traversal's);
+ * if not, *trans is the answer: 1 (no hit) or 0 (an opaque hit blocks it whatever is nearer). */
+inline int zk_shadow_needs_walk(ZK_SURFACE_ARGS, __global const DevInstance* instances, DevRay ray, DevHit first,
+                                int transmission, float3* trans) {
+  *trans = (float3)(1.0f);
+  if (first.id == ZK_MISS) return 0;
+  const ZkCrossing c = zk_crossing(ZK_SURFACE_PASS, instances, first, ray.org_tmin.xyz, ray.dir_tmax.xyz, transmission);
+  if (!c.present || c.kt > 0.0f) return 1;
+  *trans = (float3)(0.0f);
+  return 0;
+}
+
+inline ZkShadowWalk zk_walk_start(DevRay ray) {
+  ZkShadowWalk w;
+  w.trans = (float3)(1.0f), w.sigma = (float3)(0.0f), w.t_prev = ray.org_tmin.w, w.crossed = 0;
+  return w;
+}
+
+/* The walk's step at h, the ray's closest hit past the ones before (ZK_MISS: none left): 1 to
+ * go on past it (*ray's tmin moved there), 0 when w->trans is the answer. The medium at the
+ * origin is the one the ray first leaves, if it leaves one before it enters one. */
+inline int zk_walk_step(ZK_SURFACE_ARGS, __global const DevInstance* instances, ZkShadowWalk* w, DevRay* ray,
+                        DevHit h, int transmission) {
+  const float3 org = ray->org_tmin.xyz, dir = ray->dir_tmax.xyz;
+  const float len = length(dir);
+  if (h.id != ZK_MISS) {
+    const ZkCrossing c = zk_crossing(ZK_SURFACE_PASS, instances, h, org, dir, transmission);
+    if (c.present) {
+      if (!(c.kt > 0.0f)) {
+        w->trans = (float3)(0.0f);
+        return 0;
+      }
+      if (!w->crossed && !c.entering) w->sigma = c.sigma;
+      w->crossed = 1;
+      w->trans *= zk_absorb(w->sigma, (h.t - w->t_prev) * len) * c.kt;
+      w->sigma = c.entering ? c.sigma : (float3)(0.0f);
+      w->t_prev = h.t;
+      if (!(w->trans.x > 0.0f || w->trans.y > 0.0f || w->trans.z > 0.0f)) {
+        w->trans = (float3)(0.0f);
+        return 0;
+      }
+    }
+    ray->org_tmin.w = nextafter(h.t, INFINITY);
+    if (ray->org_tmin.w <= ray->dir_tmax.w) return 1;
+  }
+  w->trans *= zk_absorb(w->sigma, (ray->dir_tmax.w - w->t_prev) * len);
+  return 0;
+}
+
+/* The fraction of light a shadow ray brings over [tmin, tmax], given `first`, any hit of it.
+ * With `transmission` 0 every surface but a cut-out blocks it; else each transmitting surface
+ * passed multiplies it by its kt, and each stretch inside a medium by exp(-σ·d), d the
+ * distance from entering to leaving it. 0: blocked. (The one-ray form; intersect_filtered's
+ * packets walk their lanes together, step for step the same.) */
 inline float3 zk_transmittance(ZK_SURFACE_ARGS, __global const DevTlasNode* tlas, __global const DevInstance* instances,
                                __global const DevKdNode* nodes, __global const DevPrimitive* leaves, DevRay ray,
                                DevHit first, int transmission) {
-  if (first.id == ZK_MISS) return (float3)(1.0f);
-  const float3 org = ray.org_tmin.xyz, dir = ray.dir_tmax.xyz;
-  const ZkCrossing c0 = zk_crossing(ZK_SURFACE_PASS, instances, first, org, dir, transmission);
-  if (c0.present && !(c0.kt > 0.0f)) return (float3)(0.0f); /* opaque: the order does not matter */
-  /* Something to pass: the hits in order from the origin. */
-  const float len = length(dir);
-  float3 trans = (float3)(1.0f), sigma = (float3)(0.0f);
-  float t_prev = ray.org_tmin.w;
-  int crossed = 0;
+  float3 trans;
+  if (!zk_shadow_needs_walk(ZK_SURFACE_PASS, instances, ray, first, transmission, &trans)) return trans;
+  ZkShadowWalk w = zk_walk_start(ray);
   DevHit h = zk_scene_traverse(tlas, instances, nodes, leaves, ray, 0);
-  while (h.id != ZK_MISS) {
-    const ZkCrossing c = zk_crossing(ZK_SURFACE_PASS, instances, h, org, dir, transmission);
-    if (c.present) {
-      if (!(c.kt > 0.0f)) return (float3)(0.0f);
-      if (!crossed && !c.entering) sigma = c.sigma;
-      crossed = 1;
-      trans *= zk_absorb(sigma, (h.t - t_prev) * len) * c.kt;
-      sigma = c.entering ? c.sigma : (float3)(0.0f);
-      t_prev = h.t;
-      if (!(trans.x > 0.0f || trans.y > 0.0f || trans.z > 0.0f)) return (float3)(0.0f);
-    }
-    ray.org_tmin.w = nextafter(h.t, INFINITY);
-    if (!(ray.org_tmin.w <= ray.dir_tmax.w)) break;
+  while (zk_walk_step(ZK_SURFACE_PASS, instances, &w, &ray, h, transmission))
     h = zk_scene_traverse(tlas, instances, nodes, leaves, ray, 0);
-  }
-  return trans * zk_absorb(sigma, (ray.dir_tmax.w - t_prev) * len);
+  return w.trans;
 }

@@ -5,10 +5,12 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "host/render/renderer.h"
 #include "host/scene/material.h"
+#include "host/scene/scene_file.h"
 #include "tests/support/cl_fixture.h"
 #include "tests/support/render_scenes.h"
 
@@ -120,7 +122,7 @@ void check_pixels(const std::vector<float>& rgb, const Scene& scene, const Rende
 
 }  // namespace
 
-TEST_CASE("renderer: shadows through transmitting sheets are kt per sheet, opaque as the thesis drew them", "[cl]") {
+TEST_CASE("renderer: shadows through transmitting sheets are kt per sheet and opaque as the thesis drew them", "[cl]") {
   ClContext& cl = test_cl_context();
   RenderSettings s = small_frame();
   Scene scene = lit_floor();
@@ -282,5 +284,20 @@ TEST_CASE("renderer: an alpha-MASK cut-out shows what is behind it and lets ligh
       });
       CHECK(lit == 8);
     }
+  }
+}
+
+TEST_CASE("renderer: glass shadows and cut-outs are the same image bit for bit at packet widths 1 and 16", "[cl]") {
+  // The packets trace their lanes past cut-outs and through glass together; the one-ray path
+  // one lane at a time: the same hits in the same order, so the same image.
+  const Scene scene = load_scene(std::string(ZRAK_SOURCE_DIR) + "/scenes/glass_shadow/glass_shadow.json");
+  RenderSettings s = scene.settings;
+  s.width = 40, s.height = 30;
+  s.samples_per_pixel = 1;
+  for (const ShadowMode mode : {ShadowMode::kFiltered, ShadowMode::kOpaque}) {
+    s.shadows = mode;
+    const std::vector<float> one = Renderer(test_cl_context(), scene, 1).render(s);
+    const std::vector<float> packets = Renderer(test_cl_context(), scene, 16).render(s);
+    CHECK(one == packets);
   }
 }

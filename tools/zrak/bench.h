@@ -37,6 +37,7 @@ struct SceneBenchOptions {
   int runs = 5;
   std::string device;
   bool sort = false;  // sort reflected/refracted and shadow queues first (Renderer::set_ray_order)
+  std::string shadows;  // "filtered" or "opaque" ("": the scene's settings)
 };
 
 // The renderer's per-stage table for the thesis's three configurations (bench_scene.cpp).

@@ -74,6 +74,7 @@ void bench_config(const ClContexts& devices, const Scene& base, const Config& c,
   s.samples_per_pixel = c.spp;
   s.area_light_samples = c.area_samples;
   s.max_depth = o.depth;
+  if (!o.shadows.empty()) s.shadows = o.shadows == "opaque" ? ShadowMode::kOpaque : ShadowMode::kFiltered;
   RenderStats stats;
   std::array<std::vector<double>, kStageCount> stage_runs;
   std::vector<DeviceShare> shares;  // over the timed runs and the warm-up

@@ -110,6 +110,8 @@ int main(int argc, char** argv) {
   bench_cmd->add_option("--out", demo_bench.out_dir, "With --demos: where demos_fps.csv and demos_fps.png go");
   bench_cmd->add_option("--sizes", scene_bench.sizes, "With --scene: image sides to measure")->delimiter(',');
   bench_cmd->add_option("--depth", scene_bench.depth, "With --scene: maximum depth")->check(CLI::Range(0, 32));
+  bench_cmd->add_option("--shadows", scene_bench.shadows, "With --scene: filtered or opaque shadows (as render's)")
+      ->check(CLI::IsMember({"filtered", "opaque"}));
   bench_cmd->add_option("--size", bench.size, "Image side in pixels (primary rays = size²)");
   bench_cmd->add_flag("--embree", bench.embree, "Also measure Embree 3 on the same rays");
   bench_cmd->add_option("--runs", bench.runs, "Timed runs per figure (median reported)");
