@@ -128,6 +128,10 @@ constexpr int kMaxGlossySamples = 4096;
 constexpr int kMinTile = 8, kMaxTile = 1024;
 }  // namespace limits
 
+// What a transmitting surface (kt > 0) does to shadow rays: lets light through, times kt and
+// its medium's absorption (filtered, as Tachyon and POV-Ray), or blocks it (opaque, the thesis).
+enum class ShadowMode { kOpaque, kFiltered };
+
 struct RenderSettings {
   int width = 640, height = 480;
   int samples_per_pixel = 1;
@@ -144,6 +148,7 @@ struct RenderSettings {
   uint32_t seed = 0;
   int first_sample = 0;          // progressive rendering: this frame draws samples first_sample …
   bool jitter = false;           // jitter even one sample per pixel (always with more than one)
+  ShadowMode shadows = ShadowMode::kFiltered;
 };
 
 // --- Moving content (docs/architecture.md, "Moving content") ---------------------------

@@ -22,6 +22,7 @@ struct RenderOptions {
   // Negative: the scene's settings.
   int spp = -1, area_samples = -1, glossy_samples = -1, depth = -1, tile = -1;
   long long seed = -1;
+  std::string shadows;   // --shadows filtered|opaque ("" the scene's settings)
   bool preview = false;  // colour × |N·V| only (host/render/preview.h)
   bool strict = false;   // --strict (Scene::strict)
   std::vector<float> view;  // --view AZIMUTH,ELEVATION (empty: the default)

@@ -50,6 +50,10 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--tile", render.tile, "Tile size in pixels")
       ->check(CLI::Range(zrak::limits::kMinTile, zrak::limits::kMaxTile));
   render_cmd->add_option("--seed", render.seed, "Random seed")->check(CLI::Range(0LL, 4294967295LL));
+  render_cmd->add_option("--shadows", render.shadows,
+                         "Shadow rays through transmitting surfaces (kt > 0): filtered by kt and absorption, or "
+                         "blocked as by opaque ones (default: the scene's settings, else filtered)")
+      ->check(CLI::IsMember({"filtered", "opaque"}));
   render_cmd->add_flag("--preview", render.preview, "Material colour × |N·V| only, no lights");
   render_cmd->add_flag("--strict", render.strict,
                        "A texture a model names that is missing or unreadable is an error (default: a warning, and "
@@ -131,6 +135,8 @@ int main(int argc, char** argv) {
   bench_cmd->add_option("--out", demo_bench.out_dir, "With --demos: where demos_fps.csv and demos_fps.png go");
   bench_cmd->add_option("--sizes", scene_bench.sizes, "With --scene: image sides to measure")->delimiter(',');
   bench_cmd->add_option("--depth", scene_bench.depth, "With --scene: maximum depth")->check(CLI::Range(0, zrak::limits::kMaxDepth));
+  bench_cmd->add_option("--shadows", scene_bench.shadows, "With --scene: filtered or opaque shadows (as render's)")
+      ->check(CLI::IsMember({"filtered", "opaque"}));
   bench_cmd->add_option("--size", bench.size, "Image side in pixels (primary rays = size²)");
   bench_cmd->add_flag("--embree", bench.embree, "Also measure Embree 3 on the same rays");
   bench_cmd->add_option("--runs", bench.runs, "Timed runs per figure (median reported)");
