@@ -4,6 +4,7 @@
 #include "host/core/check.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace zrak {
@@ -22,7 +23,17 @@ DevTextureSet flatten_textures(const std::vector<Texture>& textures) {
   DevTextureSet set;
   for (const Texture& t : textures) {
     ZK_ASSERT(t.texels.size() == size_t(t.width) * size_t(t.height) * size_t(t.channels), "texture size");
-    if (set.texels.size() + t.texels.size() > std::numeric_limits<zk_u32>::max())
+    // The mips as the device walks them (kernels/lib/texture.cl, zk_next_level): each level
+    // half the last, rounding down, never below 1, right after it in the buffer.
+    size_t floats = t.texels.size();
+    int w = t.width, h = t.height;
+    for (const TextureLevel& l : t.mips) {
+      w = std::max(1, w / 2), h = std::max(1, h / 2);
+      ZK_ASSERT(l.width == w && l.height == h && l.texels.size() == size_t(w) * size_t(h) * size_t(t.channels),
+                "mip level sizes halve");
+      floats += l.texels.size();
+    }
+    if (set.texels.size() + floats > std::numeric_limits<zk_u32>::max())
       throw Error("textures hold more than 2^32 floats (" + t.path + "): too many for one texel buffer");
     DevTexture d{};
     d.offset = static_cast<zk_u32>(set.texels.size());
@@ -30,8 +41,10 @@ DevTextureSet flatten_textures(const std::vector<Texture>& textures) {
     d.height = static_cast<zk_u32>(t.height);
     d.channels = static_cast<zk_u32>(t.channels);
     d.wrap = t.wrap == TextureWrap::kRepeat ? ZK_WRAP_REPEAT : t.wrap == TextureWrap::kClamp ? ZK_WRAP_CLAMP : ZK_WRAP_MIRROR;
+    d.levels = static_cast<zk_u32>(1 + t.mips.size());
     set.descriptors.push_back(d);
     set.texels.insert(set.texels.end(), t.texels.begin(), t.texels.end());
+    for (const TextureLevel& l : t.mips) set.texels.insert(set.texels.end(), l.texels.begin(), l.texels.end());
   }
   return set;
 }
@@ -238,6 +251,9 @@ DevFrame flatten_frame(const RenderSettings& settings, const PinholeCamera& came
   frame.min_weight = settings.min_weight;
   frame.first_sample = static_cast<zk_u32>(std::max(0, settings.first_sample));
   frame.jitter = settings.jitter || settings.samples_per_pixel > 1 || settings.first_sample > 0 ? 1u : 0u;
+  // A pixel's angle as seen from the eye at the image's centre (Ray Tracing Gems 2019, ch. 20:
+  // atan(2 tan(fov_y / 2) / height)); `up` is the image plane's half height at distance 1.
+  frame.pixel_spread = std::atan(2.0f * glm::length(camera.up) / static_cast<float>(std::max(1, settings.height)));
   return frame;
 }
 

@@ -78,7 +78,8 @@ DevShading flatten_shading(const std::vector<SceneGeometry>& geometry);
 
 // What a frame's stages share: the camera's image plane, the settings (samples at least 1,
 // depth at least 0; jittered whenever a pixel has more than one sample or a progressive
-// frame starts past sample 0), the scene's light and instance counts and its ray epsilon.
+// frame starts past sample 0), the scene's light and instance counts and its ray epsilon;
+// the pixel spread angle that camera ray cones start with (texture level of detail).
 DevFrame flatten_frame(const RenderSettings& settings, const PinholeCamera& camera, zk_u32 light_count,
                        zk_u32 instance_count, float ray_epsilon);
 

@@ -6,23 +6,24 @@
 namespace zrak {
 namespace {
 
-Vec3 sample(const MaterialParam& p, const std::vector<Texture>& textures, const Vec2& uv) {
+Vec3 sample(const MaterialParam& p, const std::vector<Texture>& textures, const Vec2& uv, float lod) {
   ZK_ASSERT(p.texture < static_cast<int>(textures.size()), "material texture index in range");
   const Vec2 st(uv.x * p.uv_scale.x + p.uv_offset.x, uv.y * p.uv_scale.y + p.uv_offset.y);
-  return sample_bilinear(textures[p.texture], st);
+  const Texture& t = textures[p.texture];
+  return sample_trilinear(t, st, texture_lod(t, p.uv_scale, lod));
 }
 
 }  // namespace
 
-Vec3 evaluate_rgb(const MaterialParam& p, const std::vector<Texture>& textures, const Vec2& uv) {
+Vec3 evaluate_rgb(const MaterialParam& p, const std::vector<Texture>& textures, const Vec2& uv, float lod) {
   if (p.texture < 0) return p.constant;
-  const Vec3 t = sample(p, textures, uv);
+  const Vec3 t = sample(p, textures, uv, lod);
   return Vec3(p.constant.x * t.x, p.constant.y * t.y, p.constant.z * t.z);
 }
 
-float evaluate_scalar(const MaterialParam& p, const std::vector<Texture>& textures, const Vec2& uv) {
+float evaluate_scalar(const MaterialParam& p, const std::vector<Texture>& textures, const Vec2& uv, float lod) {
   if (p.texture < 0) return p.constant.x;
-  const Vec3 t = sample(p, textures, uv);
+  const Vec3 t = sample(p, textures, uv, lod);
   // A greyscale texture samples as (g, g, g), so this is g itself for it.
   return p.constant.x * ((t.x + t.y + t.z) / 3.0f);
 }

@@ -226,6 +226,7 @@ int transmission_from_alpha(Scene& scene, const TextureRef& ref, float d) {
       return static_cast<int>(i);
   Texture t = load_ref(ref, 1);
   for (float& v : t.texels) v = std::clamp(1.0f - d * v, 0.0f, 1.0f);
+  build_mip_levels(t);  // of the new texels
   t.path = key.str();
   scene.textures.push_back(std::move(t));
   return static_cast<int>(scene.textures.size() - 1);

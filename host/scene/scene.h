@@ -19,11 +19,20 @@ namespace zrak {
 enum class TextureWrap { kRepeat, kClamp, kMirror };
 
 // A bitmap in linear float, rows top to bottom; 1 channel (greyscale) or 3 (RGB).
+// One level of a texture's mip chain below level 0 (host/scene/texture.h, build_mip_levels).
+struct TextureLevel {
+  int width = 0, height = 0;
+  std::vector<float> texels;  // width * height * channels, rows top to bottom
+};
+
 struct Texture {
   std::string path;
   int width = 0, height = 0, channels = 0;
-  std::vector<float> texels;  // width * height * channels
+  std::vector<float> texels;  // width * height * channels (level 0)
   TextureWrap wrap = TextureWrap::kRepeat;
+  // Levels 1, 2, … down to 1×1 (build_mip_levels; make_texture builds them). Empty: the
+  // texture has level 0 only and is never minified. Stale once `texels` change: rebuild.
+  std::vector<TextureLevel> mips;
 };
 
 // --- Materials -----------------------------------------------------------------------------

@@ -1,6 +1,8 @@
-/* Bilinear texture sampling with wrap modes, operation for operation the host reference
- * host/scene/texture.cpp (sample_bilinear): texel centres at (i + 0.5) / width, v = 0 at the
- * bottom row, the four neighbours each wrapped on their own. */
+/* Texture sampling with wrap modes and mip-maps, operation for operation the host reference
+ * host/scene/texture.cpp (sample_bilinear, sample_trilinear, cone_lod, texture_lod): texel
+ * centres at (i + 0.5) / width, v = 0 at the bottom row, the four neighbours each wrapped on
+ * their own; a texture's mip levels follow level 0 in the texel buffer (docs/architecture.md,
+ * "Texture level of detail"). */
 
 /* The coordinate brought into a small range first (no integer overflow for huge values);
  * NaN or inf samples as 0. */
@@ -23,6 +25,7 @@ inline float3 zk_texel(__global const float* texels, DevTexture t, int x, int ro
   return t.channels == 1u ? (float3)(texels[i]) : (float3)(texels[i], texels[i + 1], texels[i + 2]);
 }
 
+/* Bilinear in the level `t` describes (offset, width, height: level 0 as flattened). */
 inline float3 zk_sample_bilinear(__global const float* texels, DevTexture t, float2 uv) {
   const int w = (int)t.width, h = (int)t.height;
   const float x = zk_reduce_coordinate(uv.x, t.wrap) * (float)w - 0.5f;
@@ -35,4 +38,42 @@ inline float3 zk_sample_bilinear(__global const float* texels, DevTexture t, flo
   const float3 bottom = (1.0f - fx) * zk_texel(texels, t, xa, ra) + fx * zk_texel(texels, t, xb, ra);
   const float3 top = (1.0f - fx) * zk_texel(texels, t, xa, rb) + fx * zk_texel(texels, t, xb, rb);
   return (1.0f - fy) * bottom + fy * top;
+}
+
+/* The next mip level after the one `t` describes: it follows in the buffer, both sizes halved
+ * (rounding down, never below 1). */
+inline DevTexture zk_next_level(DevTexture t) {
+  t.offset += t.width * t.height * t.channels;
+  t.width = max(1u, t.width / 2u);
+  t.height = max(1u, t.height / 2u);
+  return t;
+}
+
+/* Trilinear at level of detail `lod` (host: sample_trilinear): lod <= 0 or NaN is level 0's
+ * bilinear itself; at or past the last level, the last level; else levels floor(lod) and the
+ * next blended by the fraction. */
+inline float3 zk_sample_trilinear(__global const float* texels, DevTexture t, float2 uv, float lod) {
+  if (!(lod > 0.0f) || t.levels <= 1u) return zk_sample_bilinear(texels, t, uv);
+  const float last = (float)(t.levels - 1u);
+  const float k = lod >= last ? last : floor(lod);
+  const uint level = (uint)k;
+  for (uint i = 0u; i < level; ++i) t = zk_next_level(t);
+  const float3 a = zk_sample_bilinear(texels, t, uv);
+  if (lod >= last) return a;
+  const float f = lod - k;
+  const float3 b = zk_sample_bilinear(texels, zk_next_level(t), uv);
+  return (1.0f - f) * a + f * b;
+}
+
+/* A ray cone's level of detail at a triangle hit before the texture's size (host: cone_lod):
+ * 0.5 log2(uv area / world area) + log2(|width| / |cos|), both areas twice the triangle's. */
+inline float zk_cone_lod(float2 uv0, float2 uv1, float2 uv2, float world_area, float cone_width, float cos_nd) {
+  const float e1u = uv1.x - uv0.x, e1v = uv1.y - uv0.y, e2u = uv2.x - uv0.x, e2v = uv2.y - uv0.y;
+  const float uv_area = fabs(e1u * e2v - e2u * e1v);
+  return 0.5f * log2(uv_area / world_area) + log2(fabs(cone_width) / fabs(cos_nd));
+}
+
+/* The level of detail in texture t, whose coordinates are scaled by `scale` (host: texture_lod). */
+inline float zk_texture_lod(DevTexture t, float2 scale, float lod) {
+  return lod + 0.5f * log2((float)t.width * (float)t.height * fabs(scale.x * scale.y));
 }

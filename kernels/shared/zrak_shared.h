@@ -140,8 +140,9 @@ static ZK_INLINE int zk_closer(zk_f32 t, zk_u32 id, zk_f32 best_t, zk_u32 best_i
 
 /* ---------------------------------------------------------------------------------------
  * A texture in the one texel buffer (linear float, rows top to bottom, `channels` floats a
- * texel). Sampled in code, bilinear, by kernels/lib/texture.cl (host reference:
- * host/scene/texture.cpp, sample_bilinear): no OpenCL images, so PoCL and GPUs agree.
+ * texel), its mip levels right after level 0, each level's sizes half the previous one's
+ * (rounded down, never below 1). Sampled in code, trilinear, by kernels/lib/texture.cl (host
+ * reference: host/scene/texture.cpp, sample_trilinear): no OpenCL images, so PoCL and GPUs agree.
  * ------------------------------------------------------------------------------------- */
 #define ZK_WRAP_REPEAT 0u
 #define ZK_WRAP_CLAMP 1u
@@ -153,7 +154,7 @@ typedef struct DevTexture {
   zk_u32 height;   /* offset  8 */
   zk_u32 channels; /* offset 12: 1 (greyscale) or 3 (RGB) */
   zk_u32 wrap;     /* offset 16: ZK_WRAP_* */
-  zk_u32 pad0;     /* offset 20 */
+  zk_u32 levels;   /* offset 20: mip levels, level 0 included (1: no mips) */
   zk_u32 pad1;     /* offset 24 */
   zk_u32 pad2;     /* offset 28 */
 } DevTexture;      /* total: 32 bytes */
@@ -296,10 +297,10 @@ typedef struct DevFrame {
 #define ZK_SHADOWS_OPAQUE 0u
 #define ZK_SHADOWS_FILTERED 1u
 
-/* A camera (later: reflected, refracted) ray's state beside its DevRay in the path queue. */
+/* A camera, reflected or refracted ray's state beside its DevRay in the path queue. */
 typedef struct DevPathState {
-  zk_f4 weight;      /* offset  0: RGB throughput; w = pad */
-  zk_f4 absorption;  /* offset 16: σ of the medium the ray travels in (0 in air); w = pad */
+  zk_f4 weight;      /* offset  0: RGB throughput; w = the ray cone's width at the origin, world units (texture level of detail) */
+  zk_f4 absorption;  /* offset 16: σ of the medium the ray travels in (0 in air); w = the ray cone's spread angle, radians */
   zk_u32 pixel;      /* offset 32: y * width + x */
   zk_u32 sample;     /* offset 36 */
   zk_u32 depth;      /* offset 40: 0 for camera rays, +1 per reflection or refraction */
@@ -351,7 +352,7 @@ typedef struct DevQueueCounters {
   F(DevTexture, height, 8)           \
   F(DevTexture, channels, 12)        \
   F(DevTexture, wrap, 16)            \
-  F(DevTexture, pad0, 20)            \
+  F(DevTexture, levels, 20)          \
   F(DevTexture, pad1, 24)            \
   F(DevTexture, pad2, 28)            \
   S(DevMaterialParam, 48, 16)        \

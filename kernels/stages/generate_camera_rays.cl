@@ -1,6 +1,7 @@
 /* generate_camera_rays — one ray per (pixel, sample) of a batch.
  * Reads:  pixel_order[first_pixel …] (pixel indices in tile order), the frame's camera.
- * Writes: rays[count], paths[count] (weight 1, depth 0). Ray i is sample first_sample + i % spp
+ * Writes: rays[count], paths[count] (weight 1, depth 0; a ray cone of width 0 and the
+ *         frame's pixel spread angle). Ray i is sample first_sample + i % spp
  *         of pixel pixel_order[first_pixel + i / spp]; without jitter it passes through the
  *         pixel's centre, with it sample k lands where (seed, pixel, k) say, so frames of
  *         samples k … k + n - 1 add up to one frame of them all (anti-aliasing).
@@ -25,8 +26,8 @@ __kernel void generate_camera_rays(__global const uint* pixel_order, uint first_
   r.dir_tmax = (float4)(d, INFINITY);
   rays[i] = r;
   DevPathState s;
-  s.weight = (float4)(1.0f, 1.0f, 1.0f, 0.0f);
-  s.absorption = (float4)(0.0f);
+  s.weight = (float4)(1.0f, 1.0f, 1.0f, 0.0f);             /* w: the cone's width */
+  s.absorption = (float4)(0.0f, 0.0f, 0.0f, frame.pixel_spread); /* w: its spread angle */
   s.pixel = pixel;
   s.sample = sample;
   s.depth = 0u;

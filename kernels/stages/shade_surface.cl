@@ -10,7 +10,8 @@
  *         carrying what it adds if nothing blocks it.
  *         Below the maximum depth, the mirror ray (or G glossy rays in the cone of half-angle g,
  *         at the camera ray's hit) and the refracted ray (total internal reflection sends its
- *         weight along the mirror ray) into the next path queue, with their weights.
+ *         weight along the mirror ray) into the next path queue, with their weights and ray
+ *         cones (texture level of detail: docs/architecture.md, "Texture level of detail").
  * Next stage: intersect_any on the shadow queue, then accumulate; then intersect_closest on
  * the next path queue. */
 
@@ -57,6 +58,9 @@ typedef struct ZkShadePoint {
   float3 p, ng, ns, v, d, weight, kd_c;
   float2 uv;
   float ks, shininess;
+  float lod;        /* the ray cone's level of detail here, before a texture's size (zk_cone_lod) */
+  float cone_width; /* the cone's width here */
+  float curvature;  /* signed: 1/r on a sphere seen from outside, -1/r from inside; 0 on triangles */
   int entering;
   uint material;
   DevPathState path;
@@ -121,8 +125,9 @@ inline void zk_next_rays(const ZkShadePoint* sp, DevFrame frame, __global const 
   const DevPathState path = sp->path;
   if (path.depth >= frame.max_depth) return;
   const float2 uv = sp->uv;
-  const float kr = zk_material_scalar(m->kr, textures, texels, uv);
-  const float kt = zk_material_scalar(m->kt, textures, texels, uv);
+  const float lod = sp->lod;
+  const float kr = zk_material_scalar(m->kr, textures, texels, uv, lod);
+  const float kt = zk_material_scalar(m->kt, textures, texels, uv, lod);
   if (!(kr > 0.0f) && !(kt > 0.0f)) return;
   const float3 ns = sp->ns, ng = sp->ng, p = sp->p;
   const float3 dn = normalize(sp->d);
@@ -130,9 +135,18 @@ inline void zk_next_rays(const ZkShadePoint* sp, DevFrame frame, __global const 
   float3 reflect_weight = sp->weight * kr;
   float3 refract_weight = sp->weight * kt;
   float3 refracted = (float3)(0.0f);
+  /* The ray cones on (Ray Tracing Gems 2019, ch. 20): the width carries on from the hit; a
+   * mirror adds twice the surface's spread over the footprint (curved: 2 · curvature · width);
+   * a refraction scales the spread by eta (Snell for small angles, across the plane of
+   * incidence) and bends it by the surface's power, (1 - eta) · curvature · width. Flat
+   * triangles have no curvature (smooth normals included). */
+  const float width = sp->cone_width, spread = path.absorption.w;
+  const float reflect_spread = spread + 2.0f * sp->curvature * width;
+  float refract_spread = spread;
   if (kt > 0.0f) {
-    const float ior = zk_material_scalar(m->ior, textures, texels, uv);
+    const float ior = zk_material_scalar(m->ior, textures, texels, uv, lod);
     const float eta = sp->entering ? 1.0f / ior : ior;
+    refract_spread = eta * spread - (1.0f - eta) * sp->curvature * width;
     const float k = 1.0f - eta * eta * (1.0f - cosi * cosi);
     if (k < 0.0f) { /* total internal reflection */
       reflect_weight += refract_weight;
@@ -143,7 +157,7 @@ inline void zk_next_rays(const ZkShadePoint* sp, DevFrame frame, __global const 
   }
   const float3 mirror = dn + 2.0f * cosi * ns;
   if (max(reflect_weight.x, max(reflect_weight.y, reflect_weight.z)) >= frame.min_weight) {
-    const float gloss = zk_material_scalar(m->gloss, textures, texels, uv);
+    const float gloss = zk_material_scalar(m->gloss, textures, texels, uv, lod);
     const uint rays_out = gloss > 0.0f && path.depth == 0u ? max(1u, frame.glossy_samples) : 1u;
     const uint slot0 = zk_take_slots(slots, rays_out);
     if (slots->emit) {
@@ -173,7 +187,8 @@ inline void zk_next_rays(const ZkShadePoint* sp, DevFrame frame, __global const 
         nr.org_tmin = (float4)(p + frame.ray_epsilon * ng, 0.0f);
         nr.dir_tmax = (float4)(dir, INFINITY);
         DevPathState np = path;
-        np.weight = (float4)(w, 0.0f);
+        np.weight = (float4)(w, width);
+        np.absorption.w = reflect_spread;
         np.depth = path.depth + 1u;
         np.address = zk_child_address(path.address, branch);
         next_rays[slot0 + g] = nr;
@@ -188,8 +203,9 @@ inline void zk_next_rays(const ZkShadePoint* sp, DevFrame frame, __global const 
     nr.org_tmin = (float4)(p - frame.ray_epsilon * ng, 0.0f); /* the other side */
     nr.dir_tmax = (float4)(refracted, INFINITY);
     DevPathState np = path;
-    np.weight = (float4)(refract_weight, 0.0f);
-    np.absorption = sp->entering ? (float4)(zk_material_rgb(m->absorption, textures, texels, uv), 0.0f) : (float4)(0.0f);
+    np.weight = (float4)(refract_weight, width);
+    np.absorption = (float4)(sp->entering ? zk_material_rgb(m->absorption, textures, texels, uv, lod) : (float3)(0.0f),
+                             refract_spread);
     np.depth = path.depth + 1u;
     np.address = zk_child_address(path.address, 2u);
     next_rays[slot] = nr;
@@ -259,6 +275,8 @@ __kernel void shade_surface(uint first, uint end, __global const DevRay* rays, _
       shaded = 1;
       const float3 d = ray.dir_tmax.xyz;
       const float3 p = ray.org_tmin.xyz + hit.t * d;
+      /* The ray cone's width here: its width at the origin grown by its spread over the distance. */
+      const float cone_width = path.weight.w + path.absorption.w * (hit.t * length(d));
 
       /* The instance hit and the primitive in its sub-scene (DevInstance). Normals go from the
        * sub-scene's space to the world by the inverse transpose, each vertex's normalised before
@@ -268,6 +286,10 @@ __kernel void shade_surface(uint first, uint end, __global const DevRay* rays, _
       const uint prim = hit.id - inst->id_base;
       float3 ng, ns;
       float2 uv = (float2)(0.0f);
+      /* |det| of the instance's world → object map: areas in the world are object areas over it. */
+      const float det = fabs(dot(inst->object_from_world[0].xyz, cross(inst->object_from_world[1].xyz, inst->object_from_world[2].xyz)));
+      float world_area = 1.0f, curvature = 0.0f;
+      float2 uv0 = (float2)(0.0f), uv1 = (float2)(0.0f), uv2 = (float2)(0.0f);
       if (prim < inst->tri_count) {
         const uint4 tri = triangles[inst->tri_base + prim];
         const float3 p0 = positions[tri.x].xyz, p1 = positions[tri.y].xyz, p2 = positions[tri.z].xyz;
@@ -278,15 +300,22 @@ __kernel void shade_surface(uint first, uint end, __global const DevRay* rays, _
         ns = w0 * zk_world_vertex_normal(inst, normals[tri.x].xyz) + hit.u * zk_world_vertex_normal(inst, normals[tri.y].xyz) +
              hit.v * zk_world_vertex_normal(inst, normals[tri.z].xyz);
         if (!(dot(ns, ns) > 0.0f)) ns = ng;
-        uv = w0 * uvs[tri.x] + hit.u * uvs[tri.y] + hit.v * uvs[tri.z];
+        uv0 = uvs[tri.x], uv1 = uvs[tri.y], uv2 = uvs[tri.z];
+        uv = w0 * uv0 + hit.u * uv1 + hit.v * uv2;
+        world_area = length(ng) / det; /* the cofactor map: det(M) M^-T (p1 - p0) × (p2 - p0) */
       } else {
-        const float3 centre = spheres[inst->sphere_base + prim - inst->tri_count].xyz;
-        ng = zk_normal_to_world(inst, zk_to_object_point(inst, p) - centre);
+        const float4 sphere = spheres[inst->sphere_base + prim - inst->tri_count];
+        ng = zk_normal_to_world(inst, zk_to_object_point(inst, p) - sphere.xyz);
         ns = ng;
+        curvature = cbrt(det) / sphere.w; /* a scaled instance: its mean scale */
       }
       ng = normalize(ng);
       ns = normalize(ns);
       sp.entering = dot(ng, d) < 0.0f; /* from the side the geometric normal points to */
+      /* A sphere's uvs are all 0 (uv0 … uv2 too: uv area 0, lod -inf, level 0). */
+      sp.lod = zk_cone_lod(uv0, uv1, uv2, world_area, cone_width, dot(ng, d) / length(d));
+      sp.cone_width = cone_width;
+      sp.curvature = sp.entering ? curvature : -curvature;
       if (dot(ng, d) > 0.0f) ng = -ng;
       if (dot(ns, d) > 0.0f) ns = -ns;
       sp.p = p, sp.ng = ng, sp.ns = ns, sp.d = d, sp.v = -normalize(d), sp.uv = uv;
@@ -294,9 +323,10 @@ __kernel void shade_surface(uint first, uint end, __global const DevRay* rays, _
 
       sp.material = inst->material != ZK_NO_MATERIAL ? inst->material : prim_material[inst->prim_base + prim];
       __global const DevMaterial* m = materials + sp.material; /* read fields, not 432 bytes */
-      sp.kd_c = zk_material_scalar(m->kd, textures, texels, uv) * zk_material_rgb(m->color, textures, texels, uv);
-      sp.ks = zk_material_scalar(m->ks, textures, texels, uv);
-      sp.shininess = zk_material_scalar(m->shininess, textures, texels, uv);
+      const float lod = sp.lod;
+      sp.kd_c = zk_material_scalar(m->kd, textures, texels, uv, lod) * zk_material_rgb(m->color, textures, texels, uv, lod);
+      sp.ks = zk_material_scalar(m->ks, textures, texels, uv, lod);
+      sp.shininess = zk_material_scalar(m->shininess, textures, texels, uv, lod);
       zk_add_to_pixel(sums, path.pixel, weight * frame.ambient.xyz * sp.kd_c);
     }
   }

@@ -6,11 +6,12 @@
 #include "host/cl/program.h"
 #include "host/device/flatten.h"
 #include "host/scene/material.h"
+#include "host/scene/texture.h"
 #include "tests/support/cl_fixture.h"
 
 using namespace zrak;
 
-TEST_CASE("device material parameters equal the host reference, constant and textured", "[cl]") {
+TEST_CASE("device material parameters equal the host reference, constant and textured, at any level of detail", "[cl]") {
   ClContext& cl = test_cl_context();
   std::mt19937 rng(43);
   std::uniform_real_distribution<float> u01(0.0f, 1.0f), wide(-2.0f, 2.0f);
@@ -24,6 +25,7 @@ TEST_CASE("device material parameters equal the host reference, constant and tex
     t.wrap = channels == 1 ? TextureWrap::kMirror : TextureWrap::kRepeat;
     t.texels.resize(size_t(t.width) * t.height * channels);
     for (float& v : t.texels) v = u01(rng);
+    build_mip_levels(t);
     textures.push_back(t);
   }
   // Each parameter a constant, or textured by the grey or the RGB texture, scaled and moved.
@@ -45,7 +47,8 @@ TEST_CASE("device material parameters equal the host reference, constant and tex
 
   std::vector<zk_f4> queries;
   for (uint32_t m = 0; m < materials.size(); ++m)
-    for (int i = 0; i < 100; ++i) queries.push_back({ZK_AS_FLOAT(m), wide(rng), wide(rng), 0.0f});
+    for (int i = 0; i < 100; ++i)  // a cone level of detail in .w: level 0 (-inf), magnified, minified
+      queries.push_back({ZK_AS_FLOAT(m), wide(rng), wide(rng), i % 4 == 0 ? kTextureLevelZero : 6.0f * wide(rng)});
 
   const DevTextureSet set = flatten_textures(textures);
   ClBuffer<zk_f4> q(cl, queries.size()), out(cl, 4 * queries.size());
@@ -66,11 +69,12 @@ TEST_CASE("device material parameters equal the host reference, constant and tex
   for (size_t i = 0; i < queries.size(); ++i) {
     const Material& m = materials[ZK_AS_U32(queries[i].x)];
     const Vec2 uv(queries[i].y, queries[i].z);
-    const Vec3 color = evaluate_rgb(m.color, textures, uv), absorption = evaluate_rgb(m.absorption, textures, uv);
-    const float host[13] = {color.x, color.y, color.z, evaluate_scalar(m.kd, textures, uv),
-                            evaluate_scalar(m.ks, textures, uv), evaluate_scalar(m.shininess, textures, uv),
-                            evaluate_scalar(m.kr, textures, uv), evaluate_scalar(m.gloss, textures, uv),
-                            evaluate_scalar(m.kt, textures, uv), evaluate_scalar(m.ior, textures, uv),
+    const float lod = queries[i].w;
+    const Vec3 color = evaluate_rgb(m.color, textures, uv, lod), absorption = evaluate_rgb(m.absorption, textures, uv, lod);
+    const float host[13] = {color.x, color.y, color.z, evaluate_scalar(m.kd, textures, uv, lod),
+                            evaluate_scalar(m.ks, textures, uv, lod), evaluate_scalar(m.shininess, textures, uv, lod),
+                            evaluate_scalar(m.kr, textures, uv, lod), evaluate_scalar(m.gloss, textures, uv, lod),
+                            evaluate_scalar(m.kt, textures, uv, lod), evaluate_scalar(m.ior, textures, uv, lod),
                             absorption.x, absorption.y, absorption.z};
     const zk_f4 a = r[3 * i], b = r[3 * i + 1], c = r[3 * i + 2], d = r[3 * count + i];
     const float device[13] = {a.x, a.y, a.z, a.w, b.x, b.y, b.z, b.w, c.x, c.y, d.x, d.y, d.z};
