@@ -201,7 +201,10 @@ TEST_CASE("demos: driving renders, the car drives and its wheels spin", "[cl]") 
   const std::vector<float> a1 = render_frame(renderer, a);
   REQUIRE(inside(p0));
   CHECK(glm::length(p1 - p0) < 1.0f);
-  CHECK(window_difference(a0, a1, int(p0.x + 0.5f), int(p0.y + 0.5f), 8) > 0.01);
+  // 0.0093 turning; 0.0012 had the wheel moved without turning (measured): 0.005 between.
+  // (0.011 before mip-maps: the minified ground texture, now filtered, had more contrast
+  // where the turning wheel covers and uncovers it; the wheel itself has no texture.)
+  CHECK(window_difference(a0, a1, int(p0.x + 0.5f), int(p0.y + 0.5f), 8) > 0.005);
   // Standing still (the car at the same place, the same time), the wheel region is the same.
   demo->update(0.5, DemoInput{}, a);
   side_view();
