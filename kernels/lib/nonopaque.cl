@@ -41,13 +41,13 @@ inline ZkCrossing zk_crossing(ZK_SURFACE_ARGS, __global const DevInstance* insta
     const float w0 = 1.0f - hit.u - hit.v;
     uv = w0 * uvs[tri.x] + hit.u * uvs[tri.y] + hit.v * uvs[tri.z];
   }
-  if (mask && zk_material_scalar(m->alpha, textures, texels, uv) < m->alpha_cutoff) {
+  if (mask && zk_material_scalar(m->alpha, textures, texels, uv, -INFINITY) < m->alpha_cutoff) {
     c.present = 0;
     return c;
   }
   if (!transmits) return c;
-  c.kt = zk_material_scalar(m->kt, textures, texels, uv);
-  c.sigma = zk_material_rgb(m->absorption, textures, texels, uv);
+  c.kt = zk_material_scalar(m->kt, textures, texels, uv, -INFINITY);
+  c.sigma = zk_material_rgb(m->absorption, textures, texels, uv, -INFINITY);
   float3 ng;
   if (is_triangle) {
     const float3 p0 = positions[tri.x].xyz, p1 = positions[tri.y].xyz, p2 = positions[tri.z].xyz;
