@@ -96,9 +96,9 @@ int c_version_number(const std::string& c_version) {
   return major * 100 + minor;
 }
 
-// The most argument bytes a kernel of zrak's takes: shade_surface's 21 buffers, a local
+// The most argument bytes a kernel of zrak's takes: shade_surface's 22 buffers, a local
 // buffer and two counts beside the frame, with room for one more buffer.
-constexpr size_t kKernelArgumentBytes = 24 * sizeof(cl_ulong) + sizeof(DevFrame);
+constexpr size_t kKernelArgumentBytes = 25 * sizeof(cl_ulong) + sizeof(DevFrame);
 // shade_surface's queue-slot scan on the GPU path: two counts per work item, twice, and the
 // group's two bases.
 constexpr uint64_t kLocalMemoryBytes = (2 * kMaxWorkGroupItems + 1) * 2 * sizeof(cl_uint);

@@ -110,6 +110,16 @@ std::string write_png(const std::string& path, int width, int height, const std:
   return why;
 }
 
+// RGB (3 values a pixel) as RGBA with alpha 1.
+std::vector<float> with_opaque_alpha(const std::vector<float>& rgb) {
+  std::vector<float> rgba(rgb.size() / 3 * 4);
+  for (size_t i = 0; i < rgb.size() / 3; ++i) {
+    for (size_t c = 0; c < 3; ++c) rgba[4 * i + c] = rgb[3 * i + c];
+    rgba[4 * i + 3] = 1.0f;
+  }
+  return rgba;
+}
+
 bool is_png(const void* data, size_t size) {
   static const unsigned char signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
   return size >= 8 && std::memcmp(data, signature, 8) == 0;
@@ -119,7 +129,8 @@ bool is_png(const void* data, size_t size) {
 // PNG reader lets libpng print them, a second line beside zrak's), and the size is checked
 // from the header before any pixel is allocated. 8-bit files are sRGB-encoded; 16-bit ones
 // come as libpng's linear values; grey becomes R = G = B; alpha is dropped (not multiplied in).
-std::vector<float> read_png(const std::string& name, const std::vector<char>& bytes, int& width, int& height) {
+std::vector<float> read_png(const std::string& name, const std::vector<char>& bytes, int& width, int& height,
+                            ImageRead how = {}) {
   if (!is_png(bytes.data(), bytes.size())) throw InputError(name, "cannot read image: not a PNG file (no PNG signature)");
   // Every chunk's length must lie within the file before libpng sees it: libpng allocates
   // what a length field says (a 154-byte file once took 1.9 GB before its error).
@@ -153,19 +164,23 @@ std::vector<float> read_png(const std::string& name, const std::vector<char>& by
                                ", at most " + std::to_string(kZrakOiioMaxValues) + " channel values, e.g. 8192x8192 RGBA)");
   }
   image.format = sixteen ? PNG_FORMAT_LINEAR_RGB_ALPHA : PNG_FORMAT_RGBA;
-  std::vector<float> rgb(w * h * 3);
+  const size_t nc = how.alpha ? 4 : 3;
+  std::vector<float> rgb(w * h * nc);
   if (sixteen) {
     std::vector<uint16_t> px(w * h * 4);
     if (!png_image_finish_read(&image, nullptr, px.data(), 0, nullptr)) throw failed("cannot read image: ");
     for (size_t i = 0; i < w * h; ++i)
-      for (int c = 0; c < 3; ++c) rgb[i * 3 + c] = px[i * 4 + c] / 65535.0f;
+      for (size_t c = 0; c < nc; ++c) rgb[i * nc + c] = px[i * 4 + c] / 65535.0f;
   } else {
+    // libpng's simplified API premultiplies nothing for 8-bit RGBA: the values are as stored.
     std::vector<uint8_t> px(w * h * 4);
     if (!png_image_finish_read(&image, nullptr, px.data(), 0, nullptr)) throw failed("cannot read image: ");
     float table[256];  // the same floats as srgb_to_linear per value, without a pow each
-    for (int k = 0; k < 256; ++k) table[k] = srgb_to_linear(static_cast<float>(k) / 255.0f);
+    for (int k = 0; k < 256; ++k)
+      table[k] = how.srgb ? srgb_to_linear(static_cast<float>(k) / 255.0f) : static_cast<float>(k) / 255.0f;
     for (size_t i = 0; i < w * h; ++i)
-      for (int c = 0; c < 3; ++c) rgb[i * 3 + c] = table[px[i * 4 + c]];
+      for (size_t c = 0; c < nc; ++c)
+        rgb[i * nc + c] = c == 3 ? static_cast<float>(px[i * 4 + 3]) / 255.0f : table[px[i * 4 + c]];
   }
   png_image_free(&image);
   width = static_cast<int>(w);
@@ -196,7 +211,8 @@ void write_pfm(const std::string& path, int width, int height, const std::vector
   write_file_atomic(path, bytes.data(), bytes.size());
 }
 
-std::vector<float> read_pfm(const std::string& name, const std::vector<char>& bytes, int& width, int& height) {
+std::vector<float> read_pfm(const std::string& name, const std::vector<char>& bytes, int& width, int& height,
+                            ImageRead how = {}) {
   const auto bad = [&](const std::string& why) { return InputError(name, "cannot read image: " + why); };
   if (bytes.size() < 2 || bytes[0] != 'P' || (bytes[1] != 'F' && bytes[1] != 'f'))
     throw bad("not a PFM file (it does not start with PF or Pf)");
@@ -242,7 +258,7 @@ std::vector<float> read_pfm(const std::string& name, const std::vector<char>& by
       }
   width = int(w);
   height = int(h);
-  return rgb;
+  return how.alpha ? with_opaque_alpha(rgb) : rgb;
 }
 
 // Binary PGM and PPM (P5, P6) in zrak's own code too: BART's scenes have 60 PPM textures, and
@@ -252,7 +268,8 @@ std::vector<float> read_pfm(const std::string& name, const std::vector<char>& by
 // Samples are sRGB-encoded (OpenImageIO names PNM "Rec709", not linear): value × (1 / largest),
 // then the sRGB curve, which for 8-bit files gives OpenImageIO's values bit for bit (tested on
 // BART's 60). Grey becomes R = G = B.
-std::vector<float> read_pnm(const std::string& name, const std::vector<char>& bytes, int& width, int& height) {
+std::vector<float> read_pnm(const std::string& name, const std::vector<char>& bytes, int& width, int& height,
+                            ImageRead how = {}) {
   const auto bad = [&](const std::string& why) { return InputError(name, "cannot read image: " + why); };
   if (bytes.size() < 2 || bytes[0] != 'P' || (bytes[1] != '5' && bytes[1] != '6'))
     throw bad("not a binary PGM or PPM file (it does not start with P5 or P6)");
@@ -294,7 +311,7 @@ std::vector<float> read_pnm(const std::string& name, const std::vector<char>& by
   // bits the textures had before.
   std::vector<float> decoded(largest + 1);
   const float scale = 1.0f / float(largest);
-  for (size_t v = 0; v <= largest; ++v) decoded[v] = srgb_to_linear(float(v) * scale);
+  for (size_t v = 0; v <= largest; ++v) decoded[v] = how.srgb ? srgb_to_linear(float(v) * scale) : float(v) * scale;
   const auto* p = reinterpret_cast<const unsigned char*>(bytes.data()) + at;
   std::vector<float> rgb(size_t(w) * size_t(h) * 3);
   for (size_t i = 0; i < size_t(w) * size_t(h); ++i)
@@ -308,7 +325,7 @@ std::vector<float> read_pnm(const std::string& name, const std::vector<char>& by
     }
   width = int(w);
   height = int(h);
-  return rgb;
+  return how.alpha ? with_opaque_alpha(rgb) : rgb;
 }
 
 }  // namespace
@@ -386,13 +403,13 @@ namespace {
 
 // An image the module read (any channels, float) as linear float RGB; `label` names it in
 // errors. The module's pixels are freed however this ends.
-std::vector<float> to_linear_rgb(const ZrakOiioImage& image, int& width, int& height) {
+std::vector<float> to_linear_rgb(const ZrakOiioImage& image, int& width, int& height, ImageRead how = {}) {
   const OiioModule& m = oiio();
   std::unique_ptr<float, decltype(m.free)> owned(image.pixels, m.free);
   const int nc = image.channels;
   // Integer pixels (8/16-bit PNG, JPEG, …) are sRGB-encoded unless the file says it is linear;
   // float formats (EXR, HDR) are linear already.
-  const bool decode = !image.is_float && !image.is_linear;
+  const bool decode = how.srgb && !image.is_float && !image.is_linear;
   // 8-bit values (k / 255, as the module hands them over) decode through a table: the same
   // floats as srgb_to_linear, without a pow per value (a 33 380 × 1000 JPEG took 14 s).
   static const std::vector<float> table = [] {
@@ -406,13 +423,19 @@ std::vector<float> to_linear_rgb(const ZrakOiioImage& image, int& width, int& he
     return srgb_to_linear(v);
   };
   // Grey (with or without alpha) becomes R = G = B; alpha and extra channels are dropped.
+  // With how.alpha, a fourth value: the file's alpha (grey + alpha: its second channel; RGBA:
+  // its fourth), never decoded, or 1 when it has none.
   const size_t n = size_t(image.width) * size_t(image.height);
-  std::vector<float> rgb(n * 3);
-  for (size_t i = 0; i < n; ++i)
+  const int out = how.alpha ? 4 : 3;
+  const int alpha_at = nc == 2 ? 1 : nc >= 4 ? 3 : -1;
+  std::vector<float> rgb(n * size_t(out));
+  for (size_t i = 0; i < n; ++i) {
     for (int c = 0; c < 3; ++c) {
       const float v = image.pixels[i * nc + (nc >= 3 ? c : 0)];
-      rgb[i * 3 + c] = decode ? linear(v) : v;
+      rgb[i * out + c] = decode ? linear(v) : v;
     }
+    if (how.alpha) rgb[i * out + 3] = alpha_at < 0 ? 1.0f : image.pixels[i * nc + alpha_at];
+  }
   width = image.width;
   height = image.height;
   return rgb;
@@ -421,30 +444,40 @@ std::vector<float> to_linear_rgb(const ZrakOiioImage& image, int& width, int& he
 }  // namespace
 
 std::vector<float> read_image(const std::string& path, int& width, int& height) {
+  return read_image_as(path, width, height, ImageRead{});
+}
+
+std::vector<float> read_image_as(const std::string& path, int& width, int& height, ImageRead how) {
   require_within_read_root(path);
   std::error_code ec;
   if (!fs::exists(path, ec)) throw InputError(path, "cannot open image: no such file");
   const std::string ext = lower(fs::path(path).extension().string());
-  if (ext == ".png") return read_png(path, read_file(path), width, height);
-  if (ext == ".pfm") return read_pfm(path, read_file(path), width, height);
-  if (ext == ".ppm" || ext == ".pgm") return read_pnm(path, read_file(path), width, height);
+  if (ext == ".png") return read_png(path, read_file(path), width, height, how);
+  if (ext == ".pfm") return read_pfm(path, read_file(path), width, height, how);
+  if (ext == ".ppm" || ext == ".pgm") return read_pnm(path, read_file(path), width, height, how);
   ZrakOiioImage image{};
   char message[kMessageSize] = "";
   if (!oiio().read(path.c_str(), &image, message, sizeof message)) throw InputError(path, message);
-  return to_linear_rgb(image, width, height);
+  return to_linear_rgb(image, width, height, how);
 }
 
 std::vector<float> read_image_from_memory(const std::string& name, const void* data, size_t size,
                                           const std::string& format_hint, int& width, int& height) {
+  return read_image_from_memory_as(name, data, size, format_hint, width, height, ImageRead{});
+}
+
+std::vector<float> read_image_from_memory_as(const std::string& name, const void* data, size_t size,
+                                             const std::string& format_hint, int& width, int& height,
+                                             ImageRead how) {
   if (is_png(data, size)) {
     const char* bytes = static_cast<const char*>(data);
-    return read_png(name, std::vector<char>(bytes, bytes + size), width, height);
+    return read_png(name, std::vector<char>(bytes, bytes + size), width, height, how);
   }
   ZrakOiioImage image{};
   char message[kMessageSize] = "";
   if (!oiio().read_memory(data, size, format_hint.c_str(), &image, message, sizeof message))
     throw InputError(name, message);
-  return to_linear_rgb(image, width, height);
+  return to_linear_rgb(image, width, height, how);
 }
 
 }  // namespace zrak

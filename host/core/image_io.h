@@ -19,10 +19,23 @@ void write_image(const std::string& path, int width, int height, const std::vect
 // Throws zrak::InputError naming the file.
 std::vector<float> read_image(const std::string& path, int& width, int& height);
 
+// How read_image_as decodes: `srgb` false keeps integer files' values as stored (k / 255 for
+// 8-bit: data such as normal or metallic-roughness maps, which are not colours); `alpha`
+// adds a fourth value per pixel, the file's alpha as stored (never decoded; 1 when the file
+// has none).
+struct ImageRead {
+  bool srgb = true;
+  bool alpha = false;
+};
+std::vector<float> read_image_as(const std::string& path, int& width, int& height, ImageRead how);
+
 // The same for an encoded image held in memory (a PNG or JPEG embedded in a model file):
 // `name` labels its errors, `format_hint` is its extension when known ("png", "jpg").
 std::vector<float> read_image_from_memory(const std::string& name, const void* data, size_t size,
                                           const std::string& format_hint, int& width, int& height);
+std::vector<float> read_image_from_memory_as(const std::string& name, const void* data, size_t size,
+                                             const std::string& format_hint, int& width, int& height,
+                                             ImageRead how);
 
 // Text drawn into linear-or-display float RGB pixels in place (charts), by OpenImageIO.
 struct TextLabel {

@@ -204,11 +204,18 @@ std::vector<DevLight> flatten_lights(const std::vector<Light>& lights, const std
 
 DevShading flatten_shading(const std::vector<SceneGeometry>& geometry) {
   DevShading out;
+  const bool any_tangents = std::any_of(geometry.begin(), geometry.end(),
+                                        [](const SceneGeometry& g) { return !g.mesh.tangents.empty(); });
   for (const SceneGeometry& g : geometry) {
     const uint32_t base = static_cast<uint32_t>(out.positions.size());
     for (const Vec3& v : g.mesh.positions) out.positions.push_back(f4(v));
     for (const Vec3& v : g.mesh.normals) out.normals.push_back(f4(v));
     for (size_t i = 0; i < g.mesh.positions.size(); ++i) out.uvs.push_back(g.mesh.uvs.empty() ? Vec2(0.0f) : g.mesh.uvs[i]);
+    if (any_tangents)
+      for (size_t i = 0; i < g.mesh.positions.size(); ++i) {
+        const Vec4 t = g.mesh.tangents.empty() ? Vec4(0.0f) : g.mesh.tangents[i];
+        out.tangents.push_back({t.x, t.y, t.z, t.w});
+      }
     for (const glm::uvec3& t : g.mesh.triangles) out.triangles.emplace_back(t + glm::uvec3(base), 0u);
     for (const Sphere3& sp : g.spheres) out.spheres.push_back(f4(sp.center, sp.radius));
     out.prim_material.insert(out.prim_material.end(), g.material.begin(), g.material.end());

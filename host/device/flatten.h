@@ -70,6 +70,8 @@ std::vector<DevLight> flatten_lights(const std::vector<Light>& lights, const std
 struct DevShading {
   std::vector<zk_f4> positions, normals;  // per vertex, w = 0
   std::vector<Vec2> uvs;                  // per vertex, (0, 0) where a mesh has none
+  std::vector<zk_f4> tangents;            // per vertex (xyz, w = handedness), 0 where a mesh has
+                                          // none; empty when no mesh has any
   std::vector<glm::uvec4> triangles;      // vertex indices, w = 0
   std::vector<zk_f4> spheres;             // centre, w = radius
   std::vector<zk_u32> prim_material;      // per primitive: index into the materials

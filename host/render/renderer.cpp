@@ -152,6 +152,7 @@ class Renderer::Device {
     normals_.upload(cl_, shading.normals);
     spheres_.upload(cl_, shading.spheres);
     uvs_.upload(cl_, shading.uvs);
+    tangents_.upload(cl_, shading.tangents);
     triangles_.upload(cl_, shading.triangles);
     prim_material_.upload(cl_, shading.prim_material);
     materials_.upload(cl_, materials);
@@ -174,7 +175,7 @@ class Renderer::Device {
   RayTracer tracer_;
 
   // The scene's shading data.
-  ClBuffer<zk_f4> positions_, normals_, spheres_;
+  ClBuffer<zk_f4> positions_, normals_, spheres_, tangents_;
   ClBuffer<Vec2> uvs_;
   ClBuffer<glm::uvec4> triangles_;
   ClBuffer<zk_u32> prim_material_;
@@ -225,7 +226,11 @@ Renderer::Renderer(const std::vector<ClContext*>& devices, const Scene& scene, i
   }
   const DevShading shading = flatten_shading(geometry_);
   geometry_ = {};
-  const std::vector<DevMaterial> materials = flatten_materials(scene.materials);
+  std::vector<DevMaterial> materials = flatten_materials(scene.materials);
+  // Without any tangents there is nothing to map a normal by (and shade_surface reads
+  // tangents only for a normal-mapped material).
+  if (shading.tangents.empty())
+    for (DevMaterial& m : materials) m.normal_map.texture = ZK_NO_TEXTURE;
   const DevTextureSet textures = flatten_textures(scene.textures);
   for (const std::unique_ptr<Device>& d : devices_) d->upload_scene(shading, materials, textures, light_records_);
   set_instances(scene.instances);
@@ -253,7 +258,7 @@ void Renderer::Device::trace_depth(FrameWork& work, zk_u32 depth, zk_u32 count) 
     const DevQueueCounters zeros{};
     ZK_CL_CHECK(clEnqueueWriteBuffer(cl_.queue(), counters_.mem(), CL_FALSE, 0, sizeof zeros, &zeros, 0, nullptr,
                                      nullptr));
-    shade_.set_args(first, end, queue.rays, queue.hits, queue.paths, work.frame, positions_, normals_, uvs_, triangles_,
+    shade_.set_args(first, end, queue.rays, queue.hits, queue.paths, work.frame, positions_, normals_, uvs_, tangents_, triangles_,
                     spheres_, prim_material_, tracer_.instance_buffer(), materials_, textures_, texels_, lights_, shadow_rays_, shadow_info_,
                     sums_, next.rays, next.paths, counters_, LocalMemory{(2 * shade_local_ + 1) * sizeof(cl_uint2)});
     shade_.run(cl_, end - first, shade_local_, work.timed(Stage::kShadeSurface));

@@ -57,28 +57,33 @@ void check_gltf_uri(const std::string& path, const std::string& what, size_t ind
                                (fs::exists(file, ec) ? "is not a regular file" : "does not exist"));
 }
 
-void check_gltf_references(const std::string& path) {
-  const std::string ext = lower_extension(path);
-  if (ext != ".gltf" && ext != ".glb") return;
+nlohmann::json read_gltf_json(const std::string& path) {
   std::vector<char> bytes;
   try {
     bytes = read_file(path);
   } catch (const InputError&) {
-    return;  // the importer says why it cannot read the file
+    return nullptr;  // the importer says why it cannot read the file
   }
   const char* begin = bytes.data();
   const char* end = bytes.data() + bytes.size();
-  if (ext == ".glb" || (bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0)) {
+  if (lower_extension(path) == ".glb" || (bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0)) {
     // 12-byte header, then the JSON chunk: length, type "JSON", bytes.
-    if (bytes.size() < 20) return;
+    if (bytes.size() < 20) return nullptr;
     uint32_t length = 0, type = 0;
     std::memcpy(&length, bytes.data() + 12, 4);
     std::memcpy(&type, bytes.data() + 16, 4);
-    if (type != 0x4E4F534Au || length > bytes.size() - 20) return;
+    if (type != 0x4E4F534Au || length > bytes.size() - 20) return nullptr;
     begin = bytes.data() + 20;
     end = begin + length;
   }
-  const nlohmann::json doc = nlohmann::json::parse(begin, end, nullptr, /*allow_exceptions=*/false);
+  nlohmann::json doc = nlohmann::json::parse(begin, end, nullptr, /*allow_exceptions=*/false);
+  return doc.is_discarded() ? nlohmann::json(nullptr) : doc;
+}
+
+void check_gltf_references(const std::string& path) {
+  const std::string ext = lower_extension(path);
+  if (ext != ".gltf" && ext != ".glb") return;
+  const nlohmann::json doc = read_gltf_json(path);
   if (!doc.is_object()) return;
   for (const char* list : {"buffers", "images"}) {
     const auto it = doc.find(list);

@@ -5,6 +5,8 @@
 
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 namespace zrak {
 
 // Throws InputError(path, …) unless `uri` (buffer or image `index` of the glTF `path`) is a
@@ -15,5 +17,9 @@ void check_gltf_uri(const std::string& path, const std::string& what, size_t ind
 // For a .gltf or .glb file: check_gltf_uri on every buffer's and image's uri. Other files,
 // and glTF that does not parse (the importer reports that), pass.
 void check_gltf_references(const std::string& path);
+
+// The JSON of a .gltf file, or of a .glb's JSON chunk; null when the file cannot be read or
+// does not parse (the importer reports that). model.cpp reads what Assimp 5.2 does not expose.
+nlohmann::json read_gltf_json(const std::string& path);
 
 }  // namespace zrak

@@ -1,5 +1,7 @@
 #include "host/scene/material.h"
 
+#include <cmath>
+
 #include "host/core/check.h"
 #include "host/scene/texture.h"
 
@@ -8,7 +10,14 @@ namespace {
 
 Vec3 sample(const MaterialParam& p, const std::vector<Texture>& textures, const Vec2& uv) {
   ZK_ASSERT(p.texture < static_cast<int>(textures.size()), "material texture index in range");
-  const Vec2 st(uv.x * p.uv_scale.x + p.uv_offset.x, uv.y * p.uv_scale.y + p.uv_offset.y);
+  if (p.uv_rotation == 0.0f) {
+    const Vec2 st(uv.x * p.uv_scale.x + p.uv_offset.x, uv.y * p.uv_scale.y + p.uv_offset.y);
+    return sample_bilinear(textures[p.texture], st);
+  }
+  // R(θ) · (uv · scale) + offset, R = [c s; -s c] (KHR_texture_transform's sense).
+  const float c = std::cos(p.uv_rotation), s = std::sin(p.uv_rotation);
+  const float su = uv.x * p.uv_scale.x, sv = uv.y * p.uv_scale.y;
+  const Vec2 st(c * su + s * sv + p.uv_offset.x, c * sv - s * su + p.uv_offset.y);
   return sample_bilinear(textures[p.texture], st);
 }
 

@@ -147,10 +147,11 @@ std::vector<Part> all_parts(const aiScene& scene) {
 Mesh merge_parts(const std::string& path, const aiScene& scene, const std::vector<Part>& parts,
                  std::vector<uint32_t>* triangle_material) {
   // Which parts carry UVs decides whether the merged mesh has any.
-  bool any_uvs = false;
+  bool any_uvs = false, any_tangents = false;
   for (const Part& part : parts) {
     const aiMesh* am = scene.mMeshes[part.mesh];
     if ((am->mPrimitiveTypes & aiPrimitiveType_TRIANGLE) && am->HasTextureCoords(0)) any_uvs = true;
+    if ((am->mPrimitiveTypes & aiPrimitiveType_TRIANGLE) && am->HasTangentsAndBitangents()) any_tangents = true;
   }
 
   // Concatenate the triangle parts; SortByPType has split points and lines into parts of their own.
@@ -164,6 +165,8 @@ Mesh merge_parts(const std::string& path, const aiScene& scene, const std::vecto
     const bool identity = part.transform.IsIdentity();
     aiMatrix3x3 normal_from_part(part.transform);
     normal_from_part.Inverse().Transpose();
+    const aiMatrix3x3 linear(part.transform);
+    const float mirror = linear.Determinant() < 0.0f ? -1.0f : 1.0f;
     const size_t base = mesh.positions.size();
     for (unsigned v = 0; v < am->mNumVertices; ++v) {
       const aiVector3D p = identity ? am->mVertices[v] : part.transform * am->mVertices[v];
@@ -175,6 +178,17 @@ Mesh merge_parts(const std::string& path, const aiScene& scene, const std::vecto
       if (any_uvs) {
         const aiVector3D uv = am->HasTextureCoords(0) ? am->mTextureCoords[0][v] : aiVector3D(0.0f);
         mesh.uvs.emplace_back(uv.x, uv.y);
+      }
+      if (any_tangents) {
+        // Handedness from Assimp's bitangent (glTF's: w · (n × t)); a mirroring transform turns it.
+        Vec4 t(0.0f);
+        if (am->HasTangentsAndBitangents() && am->HasNormals()) {
+          const aiVector3D tu = am->mTangents[v], b = am->mBitangents[v], n0 = am->mNormals[v];
+          const aiVector3D tw = identity ? tu : linear * tu;
+          const float side = ((n0 ^ tu) * b) < 0.0f ? -1.0f : 1.0f;
+          t = Vec4(tw.x, tw.y, tw.z, side * mirror);
+        }
+        mesh.tangents.push_back(t);
       }
     }
     for (unsigned f = 0; f < am->mNumFaces; ++f) {
@@ -196,6 +210,30 @@ void require_hittable(const Mesh& mesh) {
 }
 
 }  // namespace assimp_import
+
+void compute_tangents(Mesh& mesh) {
+  const size_t nv = mesh.positions.size();
+  if (mesh.uvs.size() != nv || mesh.normals.size() != nv) return;
+  std::vector<DVec3> du(nv, DVec3(0.0)), dv(nv, DVec3(0.0));
+  for (const glm::uvec3& t : mesh.triangles) {
+    const DVec3 p0(mesh.positions[t[0]]), e1 = DVec3(mesh.positions[t[1]]) - p0, e2 = DVec3(mesh.positions[t[2]]) - p0;
+    const glm::dvec2 uv0(mesh.uvs[t[0]]), a = glm::dvec2(mesh.uvs[t[1]]) - uv0, b = glm::dvec2(mesh.uvs[t[2]]) - uv0;
+    const double det = a.x * b.y - b.x * a.y;
+    if (!(std::fabs(det) > 0.0) || !std::isfinite(det)) continue;
+    const DVec3 tu = (e1 * b.y - e2 * a.y) / det, tv = (e2 * a.x - e1 * b.x) / det;
+    for (int k = 0; k < 3; ++k) du[t[k]] += tu, dv[t[k]] += tv;
+  }
+  if (mesh.tangents.size() != nv) mesh.tangents.assign(nv, Vec4(0.0f));
+  for (size_t v = 0; v < nv; ++v) {
+    if (mesh.tangents[v] != Vec4(0.0f)) continue;  // the file's
+    const DVec3 n(mesh.normals[v]);
+    const DVec3 t = du[v] - glm::dot(du[v], n) * n;
+    const double len = glm::length(t);
+    if (!(len > 0.0) || !std::isfinite(len)) continue;
+    const double w = glm::dot(glm::cross(n, t), dv[v]) < 0.0 ? -1.0 : 1.0;
+    mesh.tangents[v] = Vec4(Vec3(t / len), static_cast<float>(w));
+  }
+}
 
 Bounds3 Mesh::bounds() const {
   // Over the triangles' vertices, not all positions: an unused vertex is not geometry.
@@ -227,6 +265,14 @@ void validate_mesh(Mesh& mesh) {
   if (!mesh.uvs.empty() && mesh.uvs.size() != nv)
     throw InputError(name, std::to_string(mesh.uvs.size()) + " texture coordinates for " +
                                std::to_string(nv) + " vertices");
+
+  if (!mesh.tangents.empty() && mesh.tangents.size() != nv)
+    throw InputError(name, std::to_string(mesh.tangents.size()) + " tangents for " +
+                               std::to_string(nv) + " vertices");
+  // A tangent that is not finite, or of no length, is none: that vertex is not normal-mapped.
+  for (Vec4& t : mesh.tangents)
+    if (!std::isfinite(t.x) || !std::isfinite(t.y) || !std::isfinite(t.z) || !(t.x * t.x + t.y * t.y + t.z * t.z > 0.0f))
+      t = Vec4(0.0f);
 
   for (size_t t = 0; t < mesh.triangles.size(); ++t)
     for (int k = 0; k < 3; ++k)

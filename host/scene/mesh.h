@@ -25,6 +25,9 @@ struct Mesh {
   std::vector<Vec3> normals;          // per vertex; empty when the file has none (.tri)
   std::vector<Vec2> uvs;              // per vertex, as in the file (v = 0 at the image's bottom,
                                       // OpenGL style); empty when the file has none
+  std::vector<Vec4> tangents;         // per vertex, for normal maps: xyz along +u, w = ±1 (the
+                                      // bitangent, along +v, is w · (normal × tangent)); empty
+                                      // when the file has none and none were computed
   std::vector<glm::uvec3> triangles;  // vertex indices; triangle id = index here
 
   // Zero-area triangles keep their id (so ids stay file positions) but are never hit:
@@ -51,6 +54,15 @@ void validate_mesh(Mesh& mesh);
 // normals and UVs kept; smooth normals generated where the file has none). Every failure is
 // a zrak::InputError naming the file: unreadable, malformed, no triangles, non-finite vertex.
 Mesh load_mesh(const std::string& path);
+
+// Per-vertex tangents from the texture coordinates (for normal maps, when a file has none):
+// each triangle's dP/du and dP/dv, summed over the triangles that share a vertex, dP/du made
+// normal to the vertex normal, w the side dP/dv lies on (Lengyel's method, as Assimp's
+// CalcTangentSpace and MikkTSpace start from). A vertex without a usable direction gets 0.
+// Vertices that have a tangent already (not 0: the file's) keep it. Needs normals and UVs;
+// does nothing without them. (Not Assimp's CalcTangentSpace: its bitangents point along -v,
+// the glTF importer's along +v, and the two could not be told apart after the import.)
+void compute_tangents(Mesh& mesh);
 
 Mesh load_tri(const std::string& path);
 void save_tri(const std::string& path, const Mesh& mesh);

@@ -22,8 +22,8 @@
 //   - Per-vertex colours (PLY, OBJ's "v x y z r g b", glTF COLOR_0) are ignored: the shading
 //     model (docs/architecture.md, "Shading model") has no vertex colour; such a file is
 //     shaded with its material (a PLY's: white, as Assimp gave it).
-//   - Emission (OBJ Ke, glTF emissive) is not a surface parameter of that model and is ignored
-//     here; the OBJ convention (obj_convention.cpp) reads Ke for its light objects.
+//   - OBJ's emission (Ke) is ignored here; the OBJ convention (obj_convention.cpp) reads Ke for
+//     its light objects. glTF's emissive is the material's emission (below).
 //
 // OBJ/MTL, 3DS, PLY and every non-glTF format: the Phong keys
 //   color      = Kd  ($clr.diffuse), × map_Kd (aiTextureType_DIFFUSE, RGB);   kd = 1
@@ -44,16 +44,35 @@
 //   AI_MATKEY_OBJ_ILLUM ("$mat.illum", assimp/ObjMaterial.h), which is what is read here. Only
 //   OBJ has it; 3DS/PLY materials are therefore never mirrors or refractive.
 //
-// glTF 2.0 (.gltf, .glb), static: metallic-roughness mapped to Phong, an approximation
-//   color      = base colour ($clr.base, else $clr.diffuse), × base colour texture
-//                (aiTextureType_BASE_COLOR, else DIFFUSE; usually embedded, see above)
-//   m          = metallicFactor (glTF default 1); r = roughnessFactor (glTF default 1)
+// glTF 2.0 (.gltf, .glb), static: metallic-roughness mapped to Phong, an approximation, per
+// texel. What Assimp 5.2 does not expose (KHR_texture_transform, texCoord overrides,
+// normalTexture.scale, occlusionTexture.strength, KHR_materials_emissive_strength, the
+// transmission texture's textureInfo) is read from the file's JSON (read_gltf_json), matched
+// to Assimp's material by index (and name, when the JSON has one).
+//   color      = base colour factor ($clr.base, else $clr.diffuse), × base colour texture
+//                (aiTextureType_BASE_COLOR, else DIFFUSE; sRGB)
+//   m          = metallicFactor × metallicRoughness texture B; r = roughnessFactor × its G
+//                (factors default to 1; the texture, aiTextureType_UNKNOWN in Assimp 5.2, is
+//                read linearly, as data)
 //   kd = 1 - m;  kr = m (a metal is a mirror of its surroundings);
 //   gloss      = r² · 45° (in radians: r² · π/4): a rough metal blurs its reflection
 //   ks = 1 - r;  shininess = 2 / r⁴ - 2 (the Beckmann/Phong equivalence), clamped to [1, 10000]
-//   kt         = transmission factor (KHR_materials_transmission), else 1 - alpha for
-//                alphaMode BLEND, else 0;   η = ior (KHR_materials_ior), default 1.5
-//   metallicRoughness, normal, occlusion and emissive textures are not used.
+//                With a metallicRoughness texture, each of these five is a greyscale texture
+//                baked at load from its texels by these formulas (constant 1), named
+//                "FILE [metallicRoughness m M r R: PARAM]".
+//   occlusion  = 1 + strength · (occlusionTexture R - 1) (glTF's lerp; aiTextureType_LIGHTMAP;
+//                linear), baked likewise
+//   emission   = emissiveFactor × KHR_materials_emissive_strength × emissiveTexture (sRGB)
+//   normal_map = normalTexture (aiTextureType_NORMALS; linear, RGB as stored), constant its
+//                scale; the mesh keeps the file's TANGENTs, the rest computed (mesh.h)
+//   alpha      = base colour factor's alpha ($mat.opacity) × the base colour texture's alpha
+//                (baked greyscale, when alphaMode is not OPAQUE); alpha_mode, alpha_cutoff
+//                ($mat.gltf.alphaMode, $mat.gltf.alphaCutoff; default 0.5)
+//   kt, η      = KHR_materials_transmission's factor (× its texture's R), η = KHR_materials_ior
+//                (default 1.5); else for alphaMode BLEND kt = 1 - alpha per texel with η = 1
+//                (it lets the rest through unbent); else kt = 0, η = the ior
+//   KHR_texture_transform on any of these textures: uv_scale, uv_rotation, uv_offset
+//   (apply_transform below); Assimp's own UV transform for glTF is not used.
 #include "host/scene/model.h"
 
 #include <algorithm>
@@ -63,6 +82,7 @@
 #include <map>
 #include <sstream>
 
+#include <assimp/GltfMaterial.h>
 #include <assimp/ObjMaterial.h>
 #include <assimp/material.h>
 
@@ -70,6 +90,7 @@
 #include "host/core/image_io.h"
 #include "host/core/log.h"
 #include "host/scene/assimp_import.h"
+#include "host/scene/gltf_check.h"
 #include "host/scene/model_materials.h"
 #include "host/scene/texture.h"
 
@@ -147,7 +168,8 @@ struct TextureRef {
 };
 
 bool find_texture(const std::string& model_path, const aiScene& ai, const aiMaterial& m,
-                  aiTextureType type, TextureRef& ref) {
+                  aiTextureType type, TextureRef& ref, bool assimp_transform = true) {
+  ref = TextureRef{};
   if (m.GetTextureCount(type) == 0) return false;
   aiString written;
   unsigned uv_index = 0;
@@ -179,7 +201,7 @@ bool find_texture(const std::string& model_path, const aiScene& ai, const aiMate
   }
   ref.wrap = wrap_of(mode[0]);
   aiUVTransform t;
-  if (m.Get(AI_MATKEY_UVTRANSFORM(type, 0), t) == AI_SUCCESS) {
+  if (assimp_transform && m.Get(AI_MATKEY_UVTRANSFORM(type, 0), t) == AI_SUCCESS) {
     ref.uv_scale = Vec2(t.mScaling.x, t.mScaling.y);
     ref.uv_offset = Vec2(t.mTranslation.x, t.mTranslation.y);
     if (t.mRotation != 0.0f)
@@ -278,47 +300,303 @@ Material from_phong(const std::string& path, const aiScene& ai, const aiMaterial
   return mat;
 }
 
-Material from_gltf(const std::string& path, const aiScene& ai, const aiMaterial& m, Scene& scene) {
+// --- glTF 2.0 ------------------------------------------------------------------------------
+
+// What a glTF textureInfo says beyond Assimp: KHR_texture_transform and the factor beside the
+// index (normalTexture.scale, occlusionTexture.strength).
+struct GltfTextureInfo {
+  bool present = false;       // the material names this texture in the JSON
+  Vec2 offset{0.0f}, scale{1.0f};
+  float rotation = 0.0f;      // radians, the extension's sense (glTF's v-down frame)
+  int tex_coord = 0;          // after the extension's override
+  float factor = 1.0f;        // normalTexture.scale or occlusionTexture.strength
+};
+
+float json_number(const nlohmann::json& j, const char* key, float fallback) {
+  const auto it = j.find(key);
+  if (it == j.end() || !it->is_number()) return fallback;
+  const float v = static_cast<float>(it->get<double>());
+  return std::isfinite(v) ? v : fallback;
+}
+
+Vec2 json_vec2(const nlohmann::json& j, const char* key, Vec2 fallback) {
+  const auto it = j.find(key);
+  if (it == j.end() || !it->is_array() || it->size() != 2 || !(*it)[0].is_number() || !(*it)[1].is_number())
+    return fallback;
+  const Vec2 v(static_cast<float>((*it)[0].get<double>()), static_cast<float>((*it)[1].get<double>()));
+  return std::isfinite(v.x) && std::isfinite(v.y) ? v : fallback;
+}
+
+GltfTextureInfo texture_info(const nlohmann::json& info, const char* factor_key) {
+  GltfTextureInfo t;
+  if (!info.is_object()) return t;
+  t.present = true;
+  t.tex_coord = static_cast<int>(json_number(info, "texCoord", 0.0f));
+  if (factor_key) t.factor = json_number(info, factor_key, 1.0f);
+  const auto ext = info.find("extensions");
+  if (ext != info.end() && ext->is_object()) {
+    const auto tt = ext->find("KHR_texture_transform");
+    if (tt != ext->end() && tt->is_object()) {
+      t.offset = json_vec2(*tt, "offset", t.offset);
+      t.scale = json_vec2(*tt, "scale", t.scale);
+      t.rotation = json_number(*tt, "rotation", 0.0f);
+      t.tex_coord = static_cast<int>(json_number(*tt, "texCoord", static_cast<float>(t.tex_coord)));
+    }
+  }
+  return t;
+}
+
+// The glTF JSON material `index`, or null (no JSON, or Assimp's default material past the end).
+nlohmann::json gltf_material(const nlohmann::json& doc, unsigned index) {
+  if (!doc.is_object()) return nullptr;
+  const auto it = doc.find("materials");
+  if (it == doc.end() || !it->is_array() || index >= it->size() || !(*it)[index].is_object()) return nullptr;
+  return (*it)[index];
+}
+
+const nlohmann::json& member(const nlohmann::json& j, const char* key) {
+  static const nlohmann::json none;
+  if (!j.is_object()) return none;
+  const auto it = j.find(key);
+  return it == j.end() ? none : *it;
+}
+
+// KHR_texture_transform's st = T · R · S · uv in glTF's frame (v down; R = [c s; -s c], the
+// matrix that the extension's example and implementations such as CesiumGltf use: u' = u·c +
+// v·s, v' = -u·s + v·c) as zrak's uv_scale, uv_rotation, uv_offset in its v-up frame (Assimp
+// flips glTF's v): with F(u, v) = (u, 1 - v), F∘M∘F is R(-θ) · S · uv + (tx + sy·sin θ,
+// 1 - ty - sy·cos θ) (material.h).
+void apply_transform(MaterialParam& p, const GltfTextureInfo& t) {
+  p.uv_scale = t.scale;
+  p.uv_rotation = -t.rotation;
+  p.uv_offset = Vec2(t.offset.x + t.scale.y * std::sin(t.rotation),
+                     1.0f - t.offset.y - t.scale.y * std::cos(t.rotation));
+}
+
+// A glTF texture's texels (RGBA), decoded once per load: colour textures from sRGB, data
+// textures (metallic-roughness, occlusion, normal) as stored.
+struct Rgba {
+  int width = 0, height = 0;
+  std::vector<float> px;  // 4 per texel, rows top to bottom
+};
+
+class GltfTextures {
+ public:
+  GltfTextures(Scene& scene) : scene_(scene) {}
+
+  const Rgba& texels(const TextureRef& ref, bool srgb) {
+    const std::string key = ref.file + (srgb ? " srgb" : " data");
+    auto it = cache_.find(key);
+    if (it != cache_.end()) return it->second;
+    Rgba r;
+    ImageRead how;
+    how.srgb = srgb;
+    how.alpha = true;
+    if (ref.embedded == nullptr) {
+      r.px = read_image_as(ref.file, r.width, r.height, how);
+    } else {
+      const aiTexture& e = *ref.embedded;
+      r.px = read_image_from_memory_as(ref.file, e.pcData, e.mWidth, e.achFormatHint, r.width, r.height, how);
+    }
+    return cache_.emplace(key, std::move(r)).first->second;
+  }
+
+  // A texture computed per texel from `ref`'s RGBA by `fn` (1 or 3 values out), named
+  // "FILE [what]" in scene.textures and made once per name and wrap mode.
+  template <typename Fn>
+  int derived(const TextureRef& ref, bool srgb, const std::string& what, int channels, Fn fn) {
+    const std::string name = ref.file + " [" + what + "]";
+    for (size_t i = 0; i < scene_.textures.size(); ++i)
+      if (scene_.textures[i].path == name && scene_.textures[i].wrap == ref.wrap) return static_cast<int>(i);
+    const Rgba& src = texels(ref, srgb);
+    const size_t n = size_t(src.width) * size_t(src.height);
+    std::vector<float> rgb(n * 3);
+    for (size_t i = 0; i < n; ++i) {
+      float out[3] = {0.0f, 0.0f, 0.0f};
+      fn(&src.px[4 * i], out);
+      if (channels == 1) out[1] = out[2] = out[0];
+      for (int c = 0; c < 3; ++c) rgb[3 * i + c] = out[c];
+    }
+    Texture t = make_texture(name, src.width, src.height, rgb, channels, ref.wrap);
+    t.data = !srgb;
+    scene_.textures.push_back(std::move(t));
+    return static_cast<int>(scene_.textures.size() - 1);
+  }
+
+ private:
+  Scene& scene_;
+  std::map<std::string, Rgba> cache_;
+};
+
+std::string factor_text(float v) {
+  std::ostringstream o;
+  o << v;
+  return o.str();
+}
+
+// The Phong parameters of a metallic-roughness pair (the table at the top of this file).
+struct PhongOfPbr {
+  float kd, kr, gloss, ks, shininess;
+};
+PhongOfPbr phong_of_pbr(float metallic, float roughness) {
+  const float m = std::clamp(std::isfinite(metallic) ? metallic : 1.0f, 0.0f, 1.0f);
+  const float r = std::clamp(std::isfinite(roughness) ? roughness : 1.0f, 0.0f, 1.0f);
+  const float r4 = r * r * r * r;
+  return {1.0f - m, m, r * r * kPi / 4.0f, 1.0f - r,
+          r4 > 0.0f ? std::clamp(2.0f / r4 - 2.0f, 1.0f, kMaxShininess) : kMaxShininess};
+}
+
+Material from_gltf(const std::string& path, const aiScene& ai, unsigned index, const nlohmann::json& doc,
+                   Scene& scene) {
+  const aiMaterial& m = *ai.mMaterials[index];
+  const std::string what = path + ": material '" + m.GetName().C_Str() + "'";
+  nlohmann::json jm = gltf_material(doc, index);
+  if (!jm.is_null() && jm.contains("name") && jm["name"].is_string() &&
+      jm["name"].get<std::string>() != m.GetName().C_Str()) {
+    log_warn(what + ": the glTF JSON's material " + std::to_string(index) + " is named '" +
+             jm["name"].get<std::string>() + "'; its texture transforms and factors are not used");
+    jm = nullptr;
+  }
+  const nlohmann::json& pbr = member(jm, "pbrMetallicRoughness");
+  const nlohmann::json& extensions = member(jm, "extensions");
+  GltfTextures textures(scene);
   Material mat;
   TextureRef ref;
 
-  // Base colour
-  if (!get_color(m, AI_MATKEY_BASE_COLOR, mat.color.constant))
-    get_color(m, AI_MATKEY_COLOR_DIFFUSE, mat.color.constant);
-  if (find_texture(path, ai, m, aiTextureType_BASE_COLOR, ref) ||
-      find_texture(path, ai, m, aiTextureType_DIFFUSE, ref))
-    attach(mat.color, scene, ref, 3);
+  // A texture of `type`: Assimp finds the image; the JSON's textureInfo its transform.
+  const auto find = [&](aiTextureType type, const nlohmann::json& info, const char* factor_key,
+                        GltfTextureInfo& t) {
+    t = texture_info(info, factor_key);
+    if (!find_texture(path, ai, m, type, ref, /*assimp_transform=*/false)) return false;
+    if (!t.present && factor_key != nullptr) {  // no JSON to read: Assimp's copy of the factor
+      if (std::string(factor_key) == "scale")
+        get_float(m, AI_MATKEY_GLTF_TEXTURE_SCALE(type, 0), t.factor);
+      else
+        get_float(m, AI_MATKEY_GLTF_TEXTURE_STRENGTH(type, 0), t.factor);
+    }
+    if (t.tex_coord != 0)
+      log_warn(what + ": a texture uses texture coordinates " + std::to_string(t.tex_coord) +
+               " (KHR_texture_transform's texCoord); zrak keeps only TEXCOORD_0");
+    return true;
+  };
+  GltfTextureInfo info;
 
-  // Metallic-roughness onto diffuse / glossy mirror / highlight
+  // Base colour and its alpha
+  Vec3 base(1.0f);
+  if (!get_color(m, AI_MATKEY_BASE_COLOR, base)) get_color(m, AI_MATKEY_COLOR_DIFFUSE, base);
+  mat.color.constant = base;
+  float alpha = 1.0f;
+  get_float(m, AI_MATKEY_OPACITY, alpha);  // Assimp: baseColorFactor's alpha
+  alpha = std::clamp(std::isfinite(alpha) ? alpha : 1.0f, 0.0f, 1.0f);
+  aiString mode_text;
+  std::string mode = "OPAQUE";
+  if (m.Get("$mat.gltf.alphaMode", 0, 0, mode_text) == AI_SUCCESS) mode = mode_text.C_Str();
+  mat.alpha_mode = mode == "MASK" ? AlphaMode::kMask : mode == "BLEND" ? AlphaMode::kBlend : AlphaMode::kOpaque;
+  float cutoff = 0.5f;
+  if (get_float(m, "$mat.gltf.alphaCutoff", 0, 0, cutoff) && std::isfinite(cutoff)) mat.alpha_cutoff = cutoff;
+  mat.alpha = MaterialParam::value(alpha);
+  bool base_textured = false;
+  TextureRef base_ref;
+  GltfTextureInfo base_info;
+  if (find(aiTextureType_BASE_COLOR, member(pbr, "baseColorTexture"), nullptr, base_info) ||
+      find(aiTextureType_DIFFUSE, member(pbr, "baseColorTexture"), nullptr, base_info)) {
+    base_textured = true;
+    base_ref = ref;
+    mat.color.texture = add_ref(scene, ref, 3);
+    apply_transform(mat.color, base_info);
+    if (mat.alpha_mode != AlphaMode::kOpaque) {
+      mat.alpha.texture = textures.derived(ref, true, "alpha", 1, [](const float* t, float* o) { o[0] = t[3]; });
+      apply_transform(mat.alpha, base_info);
+    }
+  }
+
+  // Metallic-roughness onto diffuse / glossy mirror / highlight, per texel when textured
   float metallic = 1.0f, roughness = 1.0f;
   get_float(m, AI_MATKEY_METALLIC_FACTOR, metallic);
   get_float(m, AI_MATKEY_ROUGHNESS_FACTOR, roughness);
-  metallic = std::clamp(std::isfinite(metallic) ? metallic : 1.0f, 0.0f, 1.0f);
-  roughness = std::clamp(std::isfinite(roughness) ? roughness : 1.0f, 0.0f, 1.0f);
-  mat.kd = MaterialParam::value(1.0f - metallic);
-  mat.kr = MaterialParam::value(metallic);
-  mat.gloss = MaterialParam::value(roughness * roughness * kPi / 4.0f);
-  mat.ks = MaterialParam::value(1.0f - roughness);
-  const float r4 = roughness * roughness * roughness * roughness;
-  mat.shininess =
-      MaterialParam::value(r4 > 0.0f ? std::clamp(2.0f / r4 - 2.0f, 1.0f, kMaxShininess)
-                                     : kMaxShininess);
-
-  // Transmission
-  float transmission = 0.0f;
-  if (!get_float(m, AI_MATKEY_TRANSMISSION_FACTOR, transmission)) {
-    aiString mode;
-    float opacity = 1.0f;
-    if (m.Get("$mat.gltf.alphaMode", 0, 0, mode) == AI_SUCCESS &&
-        std::string(mode.C_Str()) == "BLEND" &&
-        get_float(m, AI_MATKEY_OPACITY, opacity))
-      transmission = 1.0f - opacity;
+  const PhongOfPbr constant = phong_of_pbr(metallic, roughness);
+  mat.kd = MaterialParam::value(constant.kd);
+  mat.kr = MaterialParam::value(constant.kr);
+  mat.gloss = MaterialParam::value(constant.gloss);
+  mat.ks = MaterialParam::value(constant.ks);
+  mat.shininess = MaterialParam::value(constant.shininess);
+  // Assimp 5.2 files glTF's metallicRoughnessTexture as aiTextureType_UNKNOWN (and as
+  // METALNESS/DIFFUSE_ROUGHNESS in later versions).
+  if (find(aiTextureType_METALNESS, member(pbr, "metallicRoughnessTexture"), nullptr, info) ||
+      find(aiTextureType_UNKNOWN, member(pbr, "metallicRoughnessTexture"), nullptr, info)) {
+    const std::string factors = "m " + factor_text(metallic) + " r " + factor_text(roughness);
+    const auto map = [&](MaterialParam& p, const char* name, float PhongOfPbr::*field) {
+      p = MaterialParam::value(1.0f);
+      p.texture = textures.derived(ref, false, std::string("metallicRoughness ") + factors + ": " + name, 1,
+                                   [&](const float* t, float* o) {
+                                     o[0] = phong_of_pbr(metallic * t[2], roughness * t[1]).*field;
+                                   });
+      apply_transform(p, info);
+    };
+    map(mat.kd, "kd", &PhongOfPbr::kd);
+    map(mat.kr, "kr", &PhongOfPbr::kr);
+    map(mat.gloss, "gloss", &PhongOfPbr::gloss);
+    map(mat.ks, "ks", &PhongOfPbr::ks);
+    map(mat.shininess, "shininess", &PhongOfPbr::shininess);
   }
-  if (!std::isfinite(transmission)) transmission = 0.0f;
-  mat.kt = MaterialParam::value(std::clamp(transmission, 0.0f, 1.0f));
+
+  // Ambient occlusion: 1 + strength · (R - 1), glTF's lerp(1, ao, strength)
+  if (find(aiTextureType_LIGHTMAP, member(jm, "occlusionTexture"), "strength", info)) {
+    const float strength = info.factor;
+    mat.occlusion = MaterialParam::value(1.0f);
+    mat.occlusion.texture = textures.derived(ref, false, "occlusion strength " + factor_text(strength), 1,
+                                             [&](const float* t, float* o) { o[0] = 1.0f + strength * (t[0] - 1.0f); });
+    apply_transform(mat.occlusion, info);
+  }
+
+  // Emission: emissiveFactor (× KHR_materials_emissive_strength) × emissiveTexture
+  Vec3 emissive(0.0f);
+  get_color(m, AI_MATKEY_COLOR_EMISSIVE, emissive);
+  const float emissive_strength =
+      std::max(0.0f, json_number(member(extensions, "KHR_materials_emissive_strength"), "emissiveStrength", 1.0f));
+  mat.emission = MaterialParam::rgb(emissive * emissive_strength);
+  if (glm::dot(emissive, emissive) > 0.0f && find(aiTextureType_EMISSIVE, member(jm, "emissiveTexture"), nullptr, info)) {
+    mat.emission.texture = add_ref(scene, ref, 3);
+    apply_transform(mat.emission, info);
+  }
+
+  // Normal map: the texture as stored (0 … 1 per channel; the kernel takes 2·t - 1), its scale
+  if (find(aiTextureType_NORMALS, member(jm, "normalTexture"), "scale", info)) {
+    mat.normal_map = MaterialParam::value(info.factor);
+    mat.normal_map.texture = textures.derived(ref, false, "normal", 3, [](const float* t, float* o) {
+      o[0] = t[0], o[1] = t[1], o[2] = t[2];
+    });
+    apply_transform(mat.normal_map, info);
+  }
+
+  // Transmission: KHR_materials_transmission (× its texture's R), else 1 - alpha for BLEND
+  float transmission = 0.0f;
   float ior = 1.5f;
   get_float(m, AI_MATKEY_REFRACTI, ior);
-  mat.ior = MaterialParam::value(ior > 0.0f && std::isfinite(ior) ? ior : 1.5f);
+  if (!(ior > 0.0f) || !std::isfinite(ior)) ior = 1.5f;
+  if (get_float(m, AI_MATKEY_TRANSMISSION_FACTOR, transmission)) {
+    transmission = std::clamp(std::isfinite(transmission) ? transmission : 0.0f, 0.0f, 1.0f);
+    mat.kt = MaterialParam::value(transmission);
+    const nlohmann::json& kt_info = member(member(extensions, "KHR_materials_transmission"), "transmissionTexture");
+    if (transmission > 0.0f && find(aiTextureType_TRANSMISSION, kt_info, nullptr, info)) {
+      mat.kt.texture = textures.derived(ref, false, "transmission", 1, [](const float* t, float* o) { o[0] = t[0]; });
+      apply_transform(mat.kt, info);
+    }
+    mat.ior = MaterialParam::value(ior);
+  } else if (mat.alpha_mode == AlphaMode::kBlend) {
+    // A blended surface lets the rest through, unbent.
+    mat.kt = MaterialParam::value(1.0f - alpha);
+    if (base_textured) {
+      mat.kt.constant = Vec3(1.0f);
+      mat.kt.texture = textures.derived(base_ref, true, "kt = 1 - " + factor_text(alpha) + " * alpha", 1,
+                                        [&](const float* t, float* o) { o[0] = 1.0f - alpha * t[3]; });
+      apply_transform(mat.kt, base_info);
+    }
+    mat.ior = MaterialParam::value(1.0f);
+  } else {
+    mat.kt = MaterialParam::value(0.0f);
+    mat.ior = MaterialParam::value(ior);
+  }
   return mat;
 }
 
@@ -329,11 +607,13 @@ std::vector<uint32_t> append_model_materials(const std::string& model_path, cons
                                              Scene& scene) {
   const std::string file_name = fs::path(model_path).filename().string();
   std::map<uint32_t, uint32_t> scene_index;  // Assimp index -> scene.materials index
+  // glTF: what Assimp 5.2 does not expose is read from the JSON (texture transforms, …).
+  const nlohmann::json gltf = is_gltf(model_path) ? read_gltf_json(model_path) : nlohmann::json(nullptr);
   for (uint32_t a : assimp_material) scene_index[a] = 0;
   for (auto& [a, index] : scene_index) {
     ZK_ASSERT(a < ai.mNumMaterials, "Assimp material index in range");
     const aiMaterial& m = *ai.mMaterials[a];
-    Material mat = is_gltf(model_path) ? from_gltf(model_path, ai, m, scene)
+    Material mat = is_gltf(model_path) ? from_gltf(model_path, ai, a, gltf, scene)
                                         : from_phong(model_path, ai, m, scene);
     mat.name = file_name + ":" + m.GetName().C_Str();
     index = static_cast<uint32_t>(scene.materials.size());
@@ -380,6 +660,13 @@ MeshObject load_model(const std::string& path, Scene& scene) {
   assimp_import::require_hittable(object.mesh);
 
   object.triangle_material = append_model_materials(path, *file.scene, part_material, scene);
+  // Tangents serve normal maps only: a model without one keeps none; one with a normal map
+  // keeps the file's (glTF TANGENT, through Assimp) and gets the others computed.
+  if (std::none_of(object.triangle_material.begin(), object.triangle_material.end(),
+                   [&](uint32_t m) { return scene.materials[m].normal_map.texture >= 0; }))
+    object.mesh.tangents = {};
+  else
+    compute_tangents(object.mesh);
   return object;
 }
 

@@ -24,6 +24,7 @@ struct Texture {
   int width = 0, height = 0, channels = 0;
   std::vector<float> texels;  // width * height * channels
   TextureWrap wrap = TextureWrap::kRepeat;
+  bool data = false;  // an 8-bit file's values as stored (normal maps, …), not sRGB-decoded
 };
 
 // --- Materials -----------------------------------------------------------------------------

@@ -23,6 +23,11 @@ SceneGeometry bake_geometry(const std::vector<MeshObject>& meshes, const std::ve
       if (!o.mesh.uvs.empty()) return true;
     return false;
   }();
+  const bool any_tangents = [&] {
+    for (const MeshObject& o : meshes)
+      if (!o.mesh.tangents.empty()) return true;
+    return false;
+  }();
 
   for (size_t oi = 0; oi < meshes.size(); ++oi) {
     const MeshObject& o = meshes[oi];
@@ -49,6 +54,17 @@ SceneGeometry bake_geometry(const std::vector<MeshObject>& meshes, const std::ve
         g.mesh.normals.push_back(Vec3(0.0f));  // none: the renderer falls back to the face normal
       }
       if (any_uvs) g.mesh.uvs.push_back(o.mesh.uvs.empty() ? Vec2(0.0f) : o.mesh.uvs[v]);
+      if (any_tangents) {
+        // A tangent is a direction on the surface: it goes by the transform itself; a mirror
+        // turns the handedness (the bitangent is w · (n × t) in either space).
+        Vec4 t(0.0f);
+        if (!o.mesh.tangents.empty()) {
+          const Vec3 tw = linear * Vec3(o.mesh.tangents[v]);
+          if (glm::dot(tw, tw) > 0.0f && std::isfinite(glm::dot(tw, tw)))
+            t = Vec4(glm::normalize(tw), det < 0.0f ? -o.mesh.tangents[v].w : o.mesh.tangents[v].w);
+        }
+        g.mesh.tangents.push_back(t);
+      }
     }
     for (size_t t = 0; t < o.mesh.triangle_count(); ++t) {
       glm::uvec3 tri = o.mesh.triangles[t] + glm::uvec3(base);

@@ -23,6 +23,7 @@
 
 #include "host/core/check.h"
 #include "host/core/file_io.h"
+#include "host/core/log.h"
 #include "host/scene/json_document.h"
 #include "host/scene/model.h"
 #include "host/scene/texture.h"
@@ -76,6 +77,7 @@ class SceneLoader {
       if (r.has("instances")) read_instances(r["instances"]);
       if (r.has("characters")) read_characters(r["characters"]);
     }
+    add_missing_tangents();
     SceneFile out;
     out.scene = std::move(scene_);
     out.characters = std::move(characters_);
@@ -84,6 +86,27 @@ class SceneLoader {
 
  private:
   static Node root(const Document& doc) { return {&doc, &doc.root, ""}; }
+
+  // A mesh with a normal-mapped material needs tangents: computed here when its file had none.
+  void add_missing_tangents() {
+    const auto fill = [&](std::vector<MeshObject>& meshes) {
+      for (MeshObject& o : meshes) {
+        if (!o.mesh.tangents.empty()) continue;
+        const bool mapped = std::any_of(o.triangle_material.begin(), o.triangle_material.end(), [&](uint32_t m) {
+          return m < scene_.materials.size() && scene_.materials[m].normal_map.texture >= 0;
+        });
+        if (!mapped) continue;
+        if (o.mesh.uvs.empty()) {
+          log_warn(scene_.source + ": object '" + o.name +
+                   "' has a normal-mapped material but no texture coordinates: its normals are not mapped");
+          continue;
+        }
+        compute_tangents(o.mesh);
+      }
+    };
+    fill(scene_.meshes);
+    for (SubScene& s : scene_.sub_scenes) fill(s.meshes);
+  }
 
   std::string resolve(const Node& n, const std::string& file) const {
     const fs::path p(file);
@@ -225,25 +248,26 @@ class SceneLoader {
   // A constant (number, or RGB for colour parameters) or a texture times a constant. `check`
   // rejects a bad constant; `to_internal` converts the file's unit (degrees for gloss).
   MaterialParam param(const Node& n, bool rgb, const std::function<void(const Node&, const Vec3&)>& check,
-                      float to_internal = 1.0f) {
+                      float to_internal = 1.0f, bool data = false) {
     const auto constant = [&](const Node& c) {
       const Vec3 value = rgb ? (c.v->is_number() ? Vec3(c.number()) : c.vec3()) : Vec3(c.number());
       check(c, value);
       return value * to_internal;
     };
     if (!n.v->is_object()) return MaterialParam::rgb(constant(n));
-    n.expect_object({"texture", "value", "scale", "offset", "wrap"});
+    n.expect_object({"texture", "value", "scale", "offset", "rotation", "wrap"});
     MaterialParam p = MaterialParam::rgb(n.has("value") ? constant(n["value"]) : Vec3(to_internal));
     const Node tex = n.require("texture");
     const std::string file = existing_file(tex, "texture file");
     const TextureWrap wrap = n.has("wrap") ? wrap_mode(n["wrap"]) : TextureWrap::kRepeat;
     try {
-      p.texture = add_texture(scene_, file, rgb ? 3 : 1, wrap);
+      p.texture = add_texture(scene_, file, rgb ? 3 : 1, wrap, data);
     } catch (const InputError& e) {
       tex.fail(e.what());
     }
     if (n.has("scale")) p.uv_scale = n["scale"].vec2();
     if (n.has("offset")) p.uv_offset = n["offset"].vec2();
+    if (n.has("rotation")) p.uv_rotation = glm::radians(n["rotation"].number());
     return p;
   }
 
@@ -255,7 +279,8 @@ class SceneLoader {
       const Node m = list[name];
       if (material_file_.count(name))
         m.fail("material '" + name + "' is already defined in " + material_file_[name]);
-      m.expect_object({"color", "kd", "ks", "shininess", "kr", "gloss", "kt", "ior", "absorption"});
+      m.expect_object({"color", "kd", "ks", "shininess", "kr", "gloss", "kt", "ior", "absorption", "emission",
+                       "occlusion", "normal_map"});
       Material mat;
       mat.name = name;
       const auto at_least_0 = [](const Node& c, const Vec3& v) {
@@ -268,6 +293,15 @@ class SceneLoader {
       if (m.has("kr")) mat.kr = param(m["kr"], false, at_least_0);
       if (m.has("kt")) mat.kt = param(m["kt"], false, at_least_0);
       if (m.has("absorption")) mat.absorption = param(m["absorption"], true, at_least_0);
+      if (m.has("emission")) mat.emission = param(m["emission"], true, at_least_0);
+      if (m.has("occlusion")) mat.occlusion = param(m["occlusion"], false, at_least_0);
+      if (m.has("normal_map")) {
+        const Node nm = m["normal_map"];
+        if (!nm.v->is_object() || !nm.has("texture"))
+          nm.fail("a normal map is a texture: { \"texture\": \"FILE\", \"value\": scale, … }, " + nm.found());
+        // Its texels are directions, read as stored (not sRGB-decoded); value: glTF's scale.
+        mat.normal_map = param(nm, true, [](const Node&, const Vec3&) {}, 1.0f, /*data=*/true);
+      }
       if (m.has("gloss"))
         mat.gloss = param(m["gloss"], false, [](const Node& c, const Vec3& v) {
           if (!(v.x >= 0 && v.x < 90)) c.fail("a gloss angle is in degrees, 0 <= angle < 90; found " + c.v->dump());

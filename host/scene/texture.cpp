@@ -76,21 +76,25 @@ Texture make_texture(const std::string& path, int width, int height, const std::
   return texture;
 }
 
-Texture load_texture(const std::string& path, int channels, TextureWrap wrap) {
+Texture load_texture(const std::string& path, int channels, TextureWrap wrap, bool data) {
   // read_image gives linear RGB whatever the file holds (grey repeated, alpha dropped).
   int width = 0, height = 0;
-  const std::vector<float> rgb = read_image(path, width, height);
-  return make_texture(path, width, height, rgb, channels, wrap);
+  ImageRead how;
+  how.srgb = !data;
+  const std::vector<float> rgb = read_image_as(path, width, height, how);
+  Texture t = make_texture(path, width, height, rgb, channels, wrap);
+  t.data = data;
+  return t;
 }
 
-int add_texture(Scene& scene, const std::string& path, int channels, TextureWrap wrap) {
+int add_texture(Scene& scene, const std::string& path, int channels, TextureWrap wrap, bool data) {
   const std::string key = same_file_key(path);
   for (size_t i = 0; i < scene.textures.size(); ++i) {
     const Texture& t = scene.textures[i];
-    if (t.channels == channels && t.wrap == wrap && same_file_key(t.path) == key)
+    if (t.channels == channels && t.wrap == wrap && t.data == data && same_file_key(t.path) == key)
       return static_cast<int>(i);
   }
-  scene.textures.push_back(load_texture(path, channels, wrap));
+  scene.textures.push_back(load_texture(path, channels, wrap, data));
   return static_cast<int>(scene.textures.size() - 1);
 }
 

@@ -13,7 +13,10 @@ namespace zrak {
 // PNG, JPEG, TGA, PPM, EXR, HDR, … as 1 (greyscale) or 3 (RGB) channels; 8-bit sRGB files
 // are decoded to linear, float files kept as they are. A grey file asked for as RGB repeats
 // its channel; an RGB file asked for as grey becomes its mean. InputError naming the file.
-Texture load_texture(const std::string& path, int channels, TextureWrap wrap = TextureWrap::kRepeat);
+// With `data`, integer files are read as stored (k / 255), not sRGB-decoded: maps of numbers
+// such as normal maps (Texture::data).
+Texture load_texture(const std::string& path, int channels, TextureWrap wrap = TextureWrap::kRepeat,
+                     bool data = false);
 
 // A texture from linear RGB texels (rows top to bottom, 3 floats each), reduced to `channels`
 // as load_texture does; `path` labels it (errors; textures that are no file, such as a
@@ -22,7 +25,8 @@ Texture make_texture(const std::string& path, int width, int height, const std::
                      int channels, TextureWrap wrap = TextureWrap::kRepeat);
 
 // Index of `path` (loaded with `channels`) in scene.textures, loading it on first use.
-int add_texture(Scene& scene, const std::string& path, int channels, TextureWrap wrap = TextureWrap::kRepeat);
+int add_texture(Scene& scene, const std::string& path, int channels, TextureWrap wrap = TextureWrap::kRepeat,
+                bool data = false);
 
 // Bilinear filtering at (u, v), v = 0 at the bottom row (OBJ/glTF convention), texel centres
 // at (i + 0.5) / width. Returns RGB (a greyscale texture's value in all three).

@@ -1,9 +1,15 @@
 /* Material parameters at a hit (docs/architecture.md, "Shading model"):
- * constant × texture(uv · scale + offset), operation for operation the host reference
- * host/scene/material.cpp. */
+ * constant × texture(R(rotation) · (uv · scale) + offset), R = [c s; -s c], operation for
+ * operation the host reference host/scene/material.cpp. */
 inline float3 zk_material_sample(DevMaterialParam p, __global const DevTexture* textures,
                                  __global const float* texels, float2 uv) {
-  const float2 st = (float2)(uv.x * p.uv.x + p.uv.z, uv.y * p.uv.y + p.uv.w);
+  if (p.rotation == 0.0f) {
+    const float2 st = (float2)(uv.x * p.uv.x + p.uv.z, uv.y * p.uv.y + p.uv.w);
+    return zk_sample_bilinear(texels, textures[p.texture], st);
+  }
+  const float c = cos(p.rotation), s = sin(p.rotation);
+  const float su = uv.x * p.uv.x, sv = uv.y * p.uv.y;
+  const float2 st = (float2)(c * su + s * sv + p.uv.z, c * sv - s * su + p.uv.w);
   return zk_sample_bilinear(texels, textures[p.texture], st);
 }
 

@@ -1,10 +1,10 @@
 /* shade_surface — the shading model (docs/architecture.md, "Shading model") at each path
  * ray's closest hit.
  * Reads:  rays, hits, paths [first, end) (a chunk of the path queue); the scene's shading
- *         data (every sub-scene's positions, normals, uvs and vertex indices of triangles;
+ *         data (every sub-scene's positions, normals, uvs, tangents and vertex indices of triangles;
  *         spheres; a material per primitive), the instances, materials, textures, lights,
  *         the frame.
- * Writes: the ambient term (and the background for misses) straight into pixel sums; one
+ * Writes: the ambient term and emission (and the background for misses) straight into pixel sums; one
  *         shadow ray per point light and S per area light into the shadow queue (slots from
  *         atomic counters, per ray or per work-group: ZK_GROUP_QUEUE_SLOTS below), each
  *         carrying what it adds if nothing blocks it.
@@ -230,7 +230,8 @@ inline uint2 zk_group_slots(uint2 mine, __local uint2* scan, __global DevQueueCo
 __kernel void shade_surface(uint first, uint end, __global const DevRay* rays, __global const DevHit* hits,
                             __global const DevPathState* paths, DevFrame frame,
                             __global const float4* positions, __global const float4* normals,
-                            __global const float2* uvs, __global const uint4* triangles,
+                            __global const float2* uvs, __global const float4* tangents,
+                            __global const uint4* triangles,
                             __global const float4* spheres, __global const uint* prim_material,
                             __global const DevInstance* instances,
                             __global const DevMaterial* materials, __global const DevTexture* textures,
@@ -266,6 +267,8 @@ __kernel void shade_surface(uint first, uint end, __global const DevRay* rays, _
        * then turned to face the incoming ray; texture coordinates interpolated. */
       __global const DevInstance* inst = instances + zk_find_instance(instances, frame.instance_count, hit.id);
       const uint prim = hit.id - inst->id_base;
+      sp.material = inst->material != ZK_NO_MATERIAL ? inst->material : prim_material[inst->prim_base + prim];
+      __global const DevMaterial* m = materials + sp.material; /* read fields, not 640 bytes */
       float3 ng, ns;
       float2 uv = (float2)(0.0f);
       if (prim < inst->tri_count) {
@@ -279,6 +282,29 @@ __kernel void shade_surface(uint first, uint end, __global const DevRay* rays, _
              hit.v * zk_world_vertex_normal(inst, normals[tri.z].xyz);
         if (!(dot(ns, ns) > 0.0f)) ns = ng;
         uv = w0 * uvs[tri.x] + hit.u * uvs[tri.y] + hit.v * uvs[tri.z];
+        /* A normal map (glTF's normalTexture) tilts the shading normal in the tangent frame of the
+         * sub-scene's space, before it goes to the world: n' = x·t + y·b + z·n with (x, y, z) =
+         * (2·texel - 1) · (scale, scale, 1), t made normal to n, b = w · (n × t). Vertices without
+         * a tangent (0) leave the normal as it is. The host never sets a normal map without a
+         * tangent buffer (host/render/renderer.cpp). */
+        if (m->normal_map.texture != ZK_NO_TEXTURE) {
+          const float4 t0 = tangents[tri.x], t1 = tangents[tri.y], t2 = tangents[tri.z];
+          float3 t = w0 * t0.xyz + hit.u * t1.xyz + hit.v * t2.xyz;
+          float3 n = w0 * normals[tri.x].xyz + hit.u * normals[tri.y].xyz + hit.v * normals[tri.z].xyz;
+          if (dot(n, n) > 0.0f) {
+            n = normalize(n);
+            t -= dot(t, n) * n;
+            if (dot(t, t) > 1e-12f) {
+              t = normalize(t);
+              const float3 b = (w0 * t0.w + hit.u * t1.w + hit.v * t2.w < 0.0f ? -1.0f : 1.0f) * cross(n, t);
+              float3 c = 2.0f * zk_material_sample(m->normal_map, textures, texels, uv) - 1.0f;
+              c.x *= m->normal_map.value.x;
+              c.y *= m->normal_map.value.x;
+              const float3 mapped = c.x * t + c.y * b + c.z * n;
+              if (dot(mapped, mapped) > 0.0f) ns = zk_normal_to_world(inst, mapped);
+            }
+          }
+        }
       } else {
         const float3 centre = spheres[inst->sphere_base + prim - inst->tri_count].xyz;
         ng = zk_normal_to_world(inst, zk_to_object_point(inst, p) - centre);
@@ -292,12 +318,13 @@ __kernel void shade_surface(uint first, uint end, __global const DevRay* rays, _
       sp.p = p, sp.ng = ng, sp.ns = ns, sp.d = d, sp.v = -normalize(d), sp.uv = uv;
       sp.weight = weight, sp.path = path;
 
-      sp.material = inst->material != ZK_NO_MATERIAL ? inst->material : prim_material[inst->prim_base + prim];
-      __global const DevMaterial* m = materials + sp.material; /* read fields, not 432 bytes */
       sp.kd_c = zk_material_scalar(m->kd, textures, texels, uv) * zk_material_rgb(m->color, textures, texels, uv);
       sp.ks = zk_material_scalar(m->ks, textures, texels, uv);
       sp.shininess = zk_material_scalar(m->shininess, textures, texels, uv);
-      zk_add_to_pixel(sums, path.pixel, weight * frame.ambient.xyz * sp.kd_c);
+      /* Ambient, scaled by the material's occlusion, and the light the surface gives off itself. */
+      const float occlusion = zk_material_scalar(m->occlusion, textures, texels, uv);
+      const float3 emission = zk_material_rgb(m->emission, textures, texels, uv);
+      zk_add_to_pixel(sums, path.pixel, weight * (frame.ambient.xyz * sp.kd_c * occlusion + emission));
     }
   }
   __global const DevMaterial* m = materials + (shaded ? sp.material : 0u);

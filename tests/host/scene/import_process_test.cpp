@@ -17,6 +17,7 @@
 #include "host/scene/mesh.h"
 #include "host/scene/model.h"
 #include "host/scene/scene.h"
+#include "tests/support/gltf_quad.h"
 #include "tests/support/input_error.h"
 #include "tests/support/temp_dir.h"
 
@@ -74,6 +75,7 @@ void check_same_mesh(const zrak::Mesh& a, const zrak::Mesh& b) {
   CHECK(a.positions == b.positions);
   CHECK(a.normals == b.normals);
   CHECK(a.uvs == b.uvs);
+  CHECK(a.tangents == b.tangents);
   CHECK(a.triangles == b.triangles);
   CHECK(a.degenerate_count == b.degenerate_count);
 }
@@ -205,6 +207,17 @@ TEST_CASE("Importer process: meshes, materials and character parts are those of 
     REQUIRE(child_character.clips.size() == character.clips.size());
     for (size_t c = 0; c < character.clips.size(); ++c) CHECK(child_character.clips[c].name == character.clips[c].name);
   }
+}
+
+TEST_CASE("Importer process: a glTF file's tangents and their handedness come through as in-process", "[scene][importer]") {
+  ScopedEnv child("ZRAK_IMPORT_IN_PROCESS", nullptr);
+  TempDir dir;
+  const std::string path = zrak::test::write_gltf_quad(dir.path().string(), "q", {{"name", "plain"}}, {}, true, {}, -1.0f);
+  const zrak::Mesh child_mesh = zrak::load_mesh(path);
+  REQUIRE(child_mesh.tangents.size() == child_mesh.positions.size());
+  for (const zrak::Vec4& t : child_mesh.tangents) CHECK(t == zrak::Vec4(1, 0, 0, -1));
+  ScopedEnv in_process("ZRAK_IMPORT_IN_PROCESS", "1");
+  check_same_mesh(child_mesh, zrak::load_mesh(path));
 }
 
 TEST_CASE("Importer process: several threads import at once", "[scene][importer]") {

@@ -14,6 +14,7 @@
 #include "host/core/check.h"
 #include "host/core/image_io.h"
 #include "host/scene/scene_json.h"
+#include "tests/support/gltf_quad.h"
 #include "tests/support/input_error.h"
 #include "tests/support/temp_dir.h"
 
@@ -234,6 +235,39 @@ TEST_CASE("scene json: material parameters from textures", "[scene]") {
   CHECK(a.gloss.constant.x == Approx(M_PI / 18));  // value in degrees
   CHECK(s.materials[2].color.texture == a.color.texture);  // same file and use: loaded once
   CHECK(s.textures.size() == 3);  // RGB clamp, grey repeat, grey mirror
+}
+
+TEST_CASE("scene json: emission, occlusion, a normal map read as data, texture rotation, tangents for it", "[scene]") {
+  TempDir dir;
+  const std::vector<uint8_t> px = {200, 100, 50, 255};
+  std::ofstream(dir.file("n.png"), std::ios::binary) << zrak::test::png_rgba(1, 1, px);
+  write(dir, "tri.obj", kTriangleObj);
+  const Scene s = load_text(dir, R"({"materials": {
+      "glow": {"emission": [1, 0.5, 0.25], "occlusion": 0.5,
+               "normal_map": {"texture": "n.png", "value": 0.8},
+               "color": {"texture": "n.png", "rotation": 90}}},
+      "objects": [{"mesh": "tri.obj", "material": "glow"}]})");
+  REQUIRE(s.materials.size() == 2);
+  const zrak::Material& m = s.materials[1];
+  check_vec(m.emission.constant, {1, 0.5f, 0.25f});
+  CHECK(m.occlusion.constant.x == 0.5f);
+  CHECK(m.normal_map.constant.x == Approx(0.8f));
+  REQUIRE(m.normal_map.texture >= 0);
+  const zrak::Texture& n = s.textures[static_cast<size_t>(m.normal_map.texture)];
+  CHECK(n.data);
+  check_vec(Vec3(n.texels[0], n.texels[1], n.texels[2]), {200 / 255.0f, 100 / 255.0f, 50 / 255.0f}, 1e-6);
+  REQUIRE(m.color.texture >= 0);
+  CHECK(m.color.texture != m.normal_map.texture);  // the same file as a colour: sRGB-decoded
+  CHECK(s.textures[static_cast<size_t>(m.color.texture)].texels[0] == Approx(zrak::srgb_to_linear(200 / 255.0f)));
+  CHECK(m.color.uv_rotation == Approx(M_PI / 2));
+  // The OBJ triangle has no tangents of its own: computed at load, +u = +x.
+  REQUIRE(s.meshes.size() == 1);
+  REQUIRE(s.meshes[0].mesh.tangents.size() == s.meshes[0].mesh.positions.size());
+  for (const zrak::Vec4& t : s.meshes[0].mesh.tangents) {
+    CHECK(t.x == Approx(1.0f));
+    CHECK(t.w == 1.0f);
+  }
+  CHECK_THAT(scene_error(R"({"materials": {"m": {"normal_map": 1}}})"), Contains("a normal map is a texture"));
 }
 
 TEST_CASE("scene json: spheres, transforms and groups compose", "[scene]") {
