@@ -34,6 +34,7 @@ TEST_CASE("device material parameters equal the host reference, constant and tex
     p.texture = pick == 0 ? -1 : pick - 1;
     p.uv_scale = {wide(rng), wide(rng)};
     p.uv_offset = {wide(rng), wide(rng)};
+    p.uv_rotation = u01(rng) < 0.5f ? 0.0f : 4.0f * wide(rng);  // KHR_texture_transform's
     return p;
   };
   std::vector<Material> materials(40);
