@@ -4,6 +4,7 @@
 #include "host/core/check.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace zrak {
@@ -43,6 +44,8 @@ DevMaterialParam flatten_param(const MaterialParam& p) {
   d.uv = {p.uv_scale.x, p.uv_scale.y, p.uv_offset.x, p.uv_offset.y};
   d.texture = p.texture < 0 ? ZK_NO_TEXTURE : static_cast<zk_u32>(p.texture);
   d.rotation = p.uv_rotation;
+  d.rotation_cos = std::cos(p.uv_rotation);  // as host/scene/material.cpp computes them
+  d.rotation_sin = std::sin(p.uv_rotation);
   return d;
 }
 }  // namespace

@@ -430,6 +430,7 @@ class GltfTextures {
 
 std::string factor_text(float v) {
   std::ostringstream o;
+  o.precision(9);  // every float its own name
   o << v;
   return o.str();
 }

@@ -7,7 +7,7 @@ inline float3 zk_material_sample(DevMaterialParam p, __global const DevTexture* 
     const float2 st = (float2)(uv.x * p.uv.x + p.uv.z, uv.y * p.uv.y + p.uv.w);
     return zk_sample_bilinear(texels, textures[p.texture], st);
   }
-  const float c = cos(p.rotation), s = sin(p.rotation);
+  const float c = p.rotation_cos, s = p.rotation_sin;
   const float su = uv.x * p.uv.x, sv = uv.y * p.uv.y;
   const float2 st = (float2)(c * su + s * sv + p.uv.z, c * sv - s * su + p.uv.w);
   return zk_sample_bilinear(texels, textures[p.texture], st);

@@ -171,8 +171,8 @@ typedef struct DevMaterialParam {
   zk_f4 uv;       /* offset 16: scale u, scale v, offset u, offset v */
   zk_u32 texture; /* offset 32: index into the DevTexture array, or ZK_NO_TEXTURE */
   zk_f32 rotation; /* offset 36: texture-coordinate rotation, radians (KHR_texture_transform) */
-  zk_u32 pad1;    /* offset 40 */
-  zk_u32 pad2;    /* offset 44 */
+  zk_f32 rotation_cos; /* offset 40: cos(rotation), computed on the host (no trigonometry per sample, */
+  zk_f32 rotation_sin; /* offset 44: sin(rotation)  and the host reference's values bit for bit) */
 } DevMaterialParam; /* total: 48 bytes */
 
 typedef struct DevMaterial {
@@ -359,8 +359,8 @@ typedef struct DevQueueCounters {
   F(DevMaterialParam, uv, 16)        \
   F(DevMaterialParam, texture, 32)   \
   F(DevMaterialParam, rotation, 36)  \
-  F(DevMaterialParam, pad1, 40)      \
-  F(DevMaterialParam, pad2, 44)      \
+  F(DevMaterialParam, rotation_cos, 40) \
+  F(DevMaterialParam, rotation_sin, 44) \
   S(DevMaterial, 640, 16)            \
   F(DevMaterial, color, 0)           \
   F(DevMaterial, kd, 48)             \
