@@ -128,7 +128,8 @@ bool is_png(const void* data, size_t size) {
 // PNG read through libpng's simplified API too: its errors come back as text (OpenImageIO's
 // PNG reader lets libpng print them, a second line beside zrak's), and the size is checked
 // from the header before any pixel is allocated. 8-bit files are sRGB-encoded; 16-bit ones
-// come as libpng's linear values; grey becomes R = G = B; alpha is dropped (not multiplied in).
+// come as libpng's linear values; grey becomes R = G = B; alpha is dropped (not multiplied in),
+// or with ImageRead::alpha kept as a fourth value; with ImageRead::srgb false 8-bit values stay k / 255.
 std::vector<float> read_png(const std::string& name, const std::vector<char>& bytes, int& width, int& height,
                             ImageRead how = {}) {
   if (!is_png(bytes.data(), bytes.size())) throw InputError(name, "cannot read image: not a PNG file (no PNG signature)");
