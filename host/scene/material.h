@@ -12,9 +12,11 @@ namespace zrak {
 // A level of detail that samples every texture's level 0 (bilinear, as when magnified).
 inline constexpr float kTextureLevelZero = -std::numeric_limits<float>::infinity();
 
-// constant × texture(uv · uv_scale + uv_offset), or the constant alone. `lod`: the hit's
-// ray-cone level of detail before the texture's size (cone_lod in host/scene/texture.h),
-// which the texture turns into its own (texture_lod) for trilinear filtering.
+// constant × texture(R(uv_rotation) · (uv · uv_scale) + uv_offset), or the constant alone;
+// R(θ) = [cos θ  sin θ; -sin θ  cos θ] (u' = u·cos θ + v·sin θ), the identity when θ = 0.
+// `lod`: the hit's ray-cone level of detail before the texture's size (cone_lod in
+// host/scene/texture.h), which the texture turns into its own (texture_lod) for trilinear
+// filtering.
 Vec3 evaluate_rgb(const MaterialParam& p, const std::vector<Texture>& textures, const Vec2& uv,
                   float lod = kTextureLevelZero);
 

@@ -33,6 +33,7 @@ struct Texture {
   // Levels 1, 2, … down to 1×1 (build_mip_levels; make_texture builds them). Empty: the
   // texture has level 0 only and is never minified. Stale once `texels` change: rebuild.
   std::vector<TextureLevel> mips;
+  bool data = false;  // an 8-bit file's values as stored (normal maps, …), not sRGB-decoded
 };
 
 // --- Materials -----------------------------------------------------------------------------
