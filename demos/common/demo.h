@@ -51,8 +51,10 @@ class Demo {
 };
 
 // "terrain", "driving", "robot"; `model` (robot only): any MS3D/glTF character instead of
-// RobotExpressive. Throws zrak::Error naming the demos for an unknown name.
-std::unique_ptr<Demo> make_demo(const std::string& name, const std::string& model = "");
+// RobotExpressive; `skinning` (robot only): how its skin follows the bones. Throws
+// zrak::Error naming the demos for an unknown name.
+std::unique_ptr<Demo> make_demo(const std::string& name, const std::string& model = "",
+                                Skinning skinning = kDefaultSkinning);
 std::vector<std::string> demo_names();
 
 }  // namespace zrak::demo

@@ -36,6 +36,10 @@ std::optional<int> parse_options(int argc, char** argv, const std::string& demo_
   app.add_option("--out", o.out, "Directory for frames, frames.csv and screenshots (default out/" + demo_name + ")");
   app.add_option("--script", o.script, "Scripted input (format: demos/common/script.h)");
   app.add_option("--model", o.model, "robot: an MS3D or glTF character instead of RobotExpressive");
+  app.add_option("--skinning", o.skinning,
+                 "robot: how the skin follows the bones: smooth (linear blend skinning, its kd-tree rebuilt every "
+                 "frame; the default) or rigid (each triangle carried by its heaviest bone)")
+      ->check(CLI::IsMember({"rigid", "smooth"}));
   app.add_flag("--fps-log", o.fps_log, "Print the frame rate per frame (headless) or second (window; also OUT/frames.csv)");
   app.add_option("--dt", o.dt, "Seconds between frames (headless default 1/30; window default: real time)")
       ->check(CLI::Validator(

@@ -9,6 +9,7 @@ namespace zrak::demo {
 
 struct Options {
   std::string device, size, out, script, model, gl = "auto";
+  std::string skinning = "smooth";  // robot: rigid parts or smooth (linear blend) skins
   bool headless = false, fps_log = false;
   int frames = 0;  // 0: headless 30, window until closed
   int progressive = -1;  // passes per frame of progressive refinement; 0: off; −1: window 1, headless 0

@@ -37,7 +37,7 @@ void add_pass(RenderStats& total, const RenderStats& pass) {
 }  // namespace
 
 Session::Session(const Options& o, const std::string& demo_name) : options_(o) {
-  demo_ = make_demo(demo_name, o.model);
+  demo_ = make_demo(demo_name, o.model, parse_skinning(o.skinning));
   scene_ = demo_->build();
   controls_.settings = scene_.scene.settings;
   if (!o.size.empty()) {
@@ -127,6 +127,7 @@ FrameResult Session::frame(int f, double dt, std::vector<std::pair<Key, bool>> p
       controls_.camera.fov_y_degrees = fov;
       scene_.scene.camera = controls_.camera.camera();
     }
+    renderer_->update_sub_scenes(scene_.scene.sub_scenes, scene_.deforming);
     renderer_->set_instances(scene_.scene.instances);
     renderer_->set_camera(scene_.scene.camera);
     renderer_->set_lights(lights_for_mode(scene_.scene.lights, controls_.light_mode, controls_.area_light_size,

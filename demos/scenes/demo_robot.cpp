@@ -1,5 +1,5 @@
-// The thesis's third demo: an animated character. RobotExpressive (glTF, 14 clips) cut into
-// rigid parts (AnimatedScene::add_character), its materials made reflective (kr 0.3), scaled
+// The thesis's third demo: an animated character. RobotExpressive (glTF, 14 clips) with smooth
+// (linear blend) skins, or cut into rigid parts with --skinning rigid (AnimatedScene::add_character), its materials made reflective (kr 0.3), scaled
 // to 3 m tall on a tiled floor, ringed by pillars and teapots, with glass balls (instances
 // of one sphere sub-scene) orbiting it; ~40K triangles. DemoInput::clip switches the clip,
 // cycle_clips plays them all in turn. Any MS3D/glTF character can stand in for the robot
@@ -56,7 +56,7 @@ Mesh pillar(float radius, float height, int sides, int rings) {
 
 class RobotDemo final : public Demo {
  public:
-  explicit RobotDemo(std::string model) : model_(std::move(model)) {}
+  RobotDemo(std::string model, Skinning skinning) : model_(std::move(model)), skinning_(skinning) {}
 
   std::string name() const override { return "robot"; }
   std::string description() const override {
@@ -72,7 +72,7 @@ class RobotDemo final : public Demo {
 
     // The character, then scaled to kHeight with its feet on the floor and centred at the origin.
     const size_t first_material = s.materials.size();
-    a.add_character("robot", path, glm::mat4(1.0f));
+    a.add_character("robot", path, glm::mat4(1.0f), "", -1, false, skinning_);
     PlacedCharacter& pc = a.characters.back();
     Bounds3 bounds;
     for (size_t p = 0; p < pc.part_node.size(); ++p) {
@@ -80,6 +80,9 @@ class RobotDemo final : public Demo {
       for (const MeshObject& m : s.sub_scenes[in.sub_scene].meshes)
         bounds.extend(transform_bounds(m.mesh.bounds(), in.world_from_object * m.world_from_object));
     }
+    if (pc.skin_sub_scene >= 0)  // smooth skinning: the skin, posed at time 0
+      for (const MeshObject& m : s.sub_scenes[static_cast<size_t>(pc.skin_sub_scene)].meshes)
+        bounds.extend(transform_bounds(m.mesh.bounds(), s.instances[pc.skin_instance].world_from_object));
     if (bounds.empty()) throw InputError(path, "the character has no triangles to draw");
     const float k = kHeight / std::max(bounds.extent().y, 1e-6f);
     pc.world_from_character = scale(k) * translate(Vec3(-bounds.center().x, -bounds.min.y, -bounds.center().z));
@@ -97,6 +100,7 @@ class RobotDemo final : public Demo {
       m.ks = MaterialParam::value(0.5f);
       const uint32_t id = add_material(s, m);
       for (size_t p = 0; p < pc.part_node.size(); ++p) s.instances[pc.first_instance + p].material = int(id);
+      if (pc.skin_sub_scene >= 0) s.instances[pc.skin_instance].material = int(id);
     }
 
     // The floor: a checkered disc-ish square, slightly reflective.
@@ -192,12 +196,15 @@ class RobotDemo final : public Demo {
 
  private:
   std::string model_;
+  Skinning skinning_ = kDefaultSkinning;
   size_t character_ = 0, first_ball_ = 0;
   int clip_ = -1;
 };
 
 }  // namespace
 
-std::unique_ptr<Demo> make_robot_demo(const std::string& model) { return std::make_unique<RobotDemo>(model); }
+std::unique_ptr<Demo> make_robot_demo(const std::string& model, Skinning skinning) {
+  return std::make_unique<RobotDemo>(model, skinning);
+}
 
 }  // namespace zrak::demo

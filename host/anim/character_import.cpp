@@ -276,19 +276,81 @@ void split_mesh(const std::string& path, const aiScene& ai, unsigned m, int host
   }
 }
 
-// Every mesh of every node, split; then grouped per node with the scene's materials.
-CharacterParts make_parts(const std::string& path, const aiScene& ai, const Skeleton& skeleton,
-                          const NodeIndex& index, Scene& scene) {
-  std::map<PartKey, PartMesh> pieces;
-  for (const auto& [node, number] : index)
-    for (unsigned i = 0; i < node->mNumMeshes; ++i)
-      split_mesh(path, ai, node->mMeshes[i], number, skeleton, pieces);
+glm::mat4 to_glm(const aiMatrix4x4& m) {
+  glm::mat4 out;
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r) out[c][r] = m[r][c];  // Assimp is row-major, glm m[column][row]
+  return out;
+}
 
-  std::vector<uint32_t> assimp_material;
+// A skinned mesh kept whole (Skinning::kSmooth): its vertices in mesh space and their weights.
+SkinnedMesh make_skin(const std::string& path, const aiMesh& am, unsigned m, int host_node,
+                      const Skeleton& skeleton, std::vector<uint32_t>& assimp_material) {
+  SkinnedMesh skin;
+  skin.name = skeleton.nodes[host_node].name + ":" + (am.mName.length ? am.mName.C_Str() : "mesh " + std::to_string(m));
+  skin.host_node = host_node;
+  for (unsigned b = 0; b < am.mNumBones; ++b) {
+    skin.bone_node.push_back(skeleton.find(am.mBones[b]->mName.C_Str()));
+    if (skin.bone_node.back() < 0)
+      throw InputError(path, std::string("bone '") + am.mBones[b]->mName.C_Str() + "' has no node");
+    skin.bone_offset.push_back(to_glm(am.mBones[b]->mOffsetMatrix));
+  }
+  const auto weights = vertex_weights(am);
+  skin.first_influence.push_back(0);
+  for (unsigned v = 0; v < am.mNumVertices; ++v) {
+    skin.bind.positions.emplace_back(am.mVertices[v].x, am.mVertices[v].y, am.mVertices[v].z);
+    skin.bind.normals.push_back(am.HasNormals() ? Vec3(am.mNormals[v].x, am.mNormals[v].y, am.mNormals[v].z)
+                                                : Vec3(0.0f));
+    if (am.HasTextureCoords(0)) skin.bind.uvs.emplace_back(am.mTextureCoords[0][v].x, am.mTextureCoords[0][v].y);
+    float total = 0.0f;
+    for (const auto& [bone, w] : weights[v]) total += w;
+    for (const auto& [bone, w] : weights[v]) skin.influences.emplace_back(bone, w / total);
+    skin.first_influence.push_back(static_cast<uint32_t>(skin.influences.size()));
+  }
+  for (unsigned f = 0; f < am.mNumFaces; ++f) {
+    const aiFace& face = am.mFaces[f];
+    if (face.mNumIndices != 3) continue;
+    skin.bind.triangles.emplace_back(face.mIndices[0], face.mIndices[1], face.mIndices[2]);
+    assimp_material.push_back(am.mMaterialIndex);
+  }
+  skin.bind.source = path;
+  validate_mesh(skin.bind);
+  return skin;
+}
+
+// Every mesh of every node, split (kRigid; kSmooth: the skinned ones kept whole as skins);
+// then grouped per node with the scene's materials.
+CharacterParts make_parts(const std::string& path, const aiScene& ai, const Skeleton& skeleton,
+                          const NodeIndex& index, Scene& scene, Skinning skinning) {
+  std::map<PartKey, PartMesh> pieces;
+  std::vector<SkinnedMesh> skins;
+  std::vector<uint32_t> skin_material;  // Assimp's, per skin triangle
+  // In node order (the index is a hash map): the parts and skins come out the same every run.
+  std::vector<std::pair<int, const aiNode*>> nodes;
+  for (const auto& [node, number] : index) nodes.emplace_back(number, node);
+  std::sort(nodes.begin(), nodes.end());
+  for (const auto& [number, node] : nodes)
+    for (unsigned i = 0; i < node->mNumMeshes; ++i) {
+      const unsigned m = node->mMeshes[i];
+      const aiMesh& am = *ai.mMeshes[m];
+      if (skinning == Skinning::kSmooth && am.mNumBones > 0 && (am.mPrimitiveTypes & aiPrimitiveType_TRIANGLE))
+        skins.push_back(make_skin(path, am, m, number, skeleton, skin_material));
+      else
+        split_mesh(path, ai, m, number, skeleton, pieces);
+    }
+
+  std::vector<uint32_t> assimp_material = skin_material;
   for (const auto& [key, piece] : pieces)
     assimp_material.insert(assimp_material.end(), piece.assimp_material.begin(), piece.assimp_material.end());
   if (assimp_material.empty()) throw InputError(path, "contains no triangles");
-  const std::vector<uint32_t> material = append_model_materials(path, ai, assimp_material, scene);
+  const std::vector<uint32_t> all_material = append_model_materials(path, ai, assimp_material, scene);
+  size_t skin_triangle = 0;
+  for (SkinnedMesh& skin : skins) {
+    const size_t n = skin.bind.triangle_count();
+    skin.triangle_material.assign(all_material.begin() + skin_triangle, all_material.begin() + skin_triangle + n);
+    skin_triangle += n;
+  }
+  const std::vector<uint32_t> material(all_material.begin() + skin_triangle, all_material.end());
 
   CharacterParts parts;
   size_t next_triangle = 0;
@@ -308,6 +370,7 @@ CharacterParts make_parts(const std::string& path, const aiScene& ai, const Skel
     next_triangle += n;
     parts.parts.back().meshes.push_back(std::move(object));
   }
+  parts.skins = std::move(skins);
   return parts;
 }
 
@@ -326,7 +389,47 @@ std::vector<Clip> cut_clips(const Clip& take, const std::vector<FrameRange>& ran
   return clips;
 }
 
-Character load_character(const std::string& path, Scene& scene, CharacterParts* parts) {
+Skinning parse_skinning(const std::string& name) {
+  if (name == "rigid") return Skinning::kRigid;
+  if (name == "smooth") return Skinning::kSmooth;
+  throw Error("skinning '" + name + "': expected rigid or smooth");
+}
+
+void SkinnedMesh::skin(const std::vector<glm::mat4>& pose, Mesh& out) const {
+  // Per bone: M_i and its normal matrix, once.
+  std::vector<glm::mat4> m(bone_node.size());
+  std::vector<glm::mat3> n(bone_node.size());
+  for (size_t b = 0; b < bone_node.size(); ++b) {
+    m[b] = pose.at(static_cast<size_t>(bone_node[b])) * bone_offset[b];
+    n[b] = glm::transpose(glm::inverse(glm::mat3(m[b])));
+  }
+  const glm::mat4& host = pose.at(static_cast<size_t>(host_node));
+  const glm::mat3 host_normal = glm::transpose(glm::inverse(glm::mat3(host)));
+  const size_t count = bind.positions.size();
+  out.positions.resize(count);
+  out.normals.resize(count);
+  for (size_t v = 0; v < count; ++v) {
+    const Vec4 p(bind.positions[v], 1.0f);
+    const Vec3& nv = bind.normals[v];
+    Vec3 sp(0.0f), sn(0.0f);
+    const uint32_t begin = first_influence[v], end = first_influence[v + 1];
+    if (begin == end) {
+      sp = Vec3(host * p);
+      sn = host_normal * nv;
+    } else {
+      for (uint32_t i = begin; i < end; ++i) {
+        const auto& [bone, w] = influences[i];
+        sp += w * Vec3(m[bone] * p);
+        sn += w * (n[bone] * nv);
+      }
+    }
+    out.positions[v] = sp;
+    const float len = glm::length(sn);
+    out.normals[v] = len > 0.0f ? sn / len : Vec3(0.0f);
+  }
+}
+
+Character load_character(const std::string& path, Scene& scene, CharacterParts* parts, Skinning skinning) {
   if (lower_extension(path) == ".ms3d") check_ms3d_header(path);
   std::optional<gltf::File> gltf_file;  // read (and checked) before Assimp sees the file
   if (is_gltf(path)) gltf_file = gltf::read_file(path);
@@ -340,7 +443,7 @@ Character load_character(const std::string& path, Scene& scene, CharacterParts* 
   character.clips = load_clips(path, gltf_file ? &*gltf_file : nullptr, ai, character.skeleton, index);
   if (character.clips.empty() && !has_bones(ai))
     throw InputError(path, "has neither animation nor skinned mesh: expected a character (a skeleton with clips)");
-  if (parts) *parts = make_parts(path, ai, character.skeleton, index, scene);
+  if (parts) *parts = make_parts(path, ai, character.skeleton, index, scene, skinning);
   return character;
 }
 

@@ -36,16 +36,51 @@
 
 namespace zrak {
 
-// The rigid pieces of a character: parts[i] moves with skeleton node part_node[i].
+// Smooth skins (Skinning::kSmooth), linear blend skinning: a skinned mesh stays whole, and
+// each frame every vertex goes to p' = Σ_i w_i · M_i · p with M_i = world_from_node(bone_i, t)
+// · offset_i (aiBone::mOffsetMatrix, the inverse bind matrix: glTF's JOINTS_0/WEIGHTS_0, 4
+// influences; MS3D's one bone per vertex, or the up to 4 weighted ones of its 1.8.x extra
+// section as far as Assimp reads them), the weights divided by their sum; its normal to
+// normalize(Σ_i w_i · inverse-transpose(M_i) · n). A vertex without weights follows its
+// mesh's node (M = world_from_node(node, t)), as the rigid split keeps such triangles.
+// Positions in the character's space (the skeleton's world); the renderer rebuilds the skin's
+// kd-tree every frame (AnimatedScene::deforming).
+enum class Skinning { kRigid, kSmooth };
+// `--skinning`'s default (README: smooth keeps the robot demo's frame rate close to rigid's).
+constexpr Skinning kDefaultSkinning = Skinning::kSmooth;
+// "rigid" or "smooth"; anything else is an Error naming both.
+Skinning parse_skinning(const std::string& name);
+
+struct SkinnedMesh {
+  std::string name;
+  Mesh bind;                              // the file's vertices (mesh space), UVs and triangles
+  std::vector<uint32_t> triangle_material;  // per triangle: index into Scene::materials
+  int host_node = 0;                      // the node the mesh hangs on
+  std::vector<int> bone_node;             // per bone: its skeleton node
+  std::vector<glm::mat4> bone_offset;     // per bone: bone space from mesh space
+  std::vector<uint32_t> first_influence;  // per vertex + 1: its influences' range
+  std::vector<std::pair<uint32_t, float>> influences;  // (bone, weight), weights summing to 1
+
+  // The vertices at `pose` (world_from_node per node) into out.positions / out.normals
+  // (resized to the bind mesh's vertex count; normals zero where the file has none).
+  void skin(const std::vector<glm::mat4>& pose, Mesh& out) const;
+};
+
+// The pieces of a character: parts[i] moves rigidly with skeleton node part_node[i]; skins
+// (Skinning::kSmooth only) are the skinned meshes, whole.
 struct CharacterParts {
   std::vector<SubScene> parts;
   std::vector<int> part_node;
+  std::vector<SkinnedMesh> skins;
 };
 
-// Loads `path`'s skeleton and clips; with `parts`, also its meshes cut into rigid parts (their
-// materials and textures appended to `scene`). Bad input — unreadable, truncated or malformed
-// file, a file with neither animation nor skinned mesh — is an InputError naming the file.
-Character load_character(const std::string& path, Scene& scene, CharacterParts* parts = nullptr);
+// Loads `path`'s skeleton and clips; with `parts`, also its meshes: cut into rigid parts
+// (kRigid), or skinned meshes kept whole as skins and the unskinned ones as rigid parts
+// (kSmooth); their materials and textures appended to `scene`. Bad input — unreadable,
+// truncated or malformed file, a file with neither animation nor skinned mesh — is an
+// InputError naming the file.
+Character load_character(const std::string& path, Scene& scene, CharacterParts* parts = nullptr,
+                         Skinning skinning = Skinning::kRigid);
 
 // Clips cut from one take by frame ranges: clip i plays take time [first / fps, last / fps].
 struct FrameRange {

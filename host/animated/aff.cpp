@@ -242,6 +242,7 @@ class Parser {
   void textured_triangle(Reader& r, bool normals);
   void cone(Reader& r);
   void sphere(Reader& r);
+  void animated_triangle(Reader& r);
 
   std::string find_file(const Reader& r, const std::string& name, bool texture) const;
   int texture(const Reader& r, const std::string& name);
@@ -263,6 +264,7 @@ class Parser {
   std::map<std::string, int> animation_by_name_;
   std::vector<AnimationSite> animation_sites_;
   std::vector<std::pair<std::string, int>> named_lights_;  // `la` name, index into lights
+  std::map<int, size_t> tpa_by_transform_;  // innermost `x` (-1: the world) -> animated_triangles
   int detail_level_ = 0;
 };
 
@@ -290,7 +292,7 @@ void Parser::command(Reader& r, const std::string& cmd, int depth) {
   if (cmd == "tt" || cmd == "ttp") return textured_triangle(r, cmd == "ttp");
   if (cmd == "c") return cone(r);
   if (cmd == "s") return sphere(r);
-  if (cmd == "tpa") r.fail("animated triangles ('tpa') are not supported");
+  if (cmd == "tpa") return animated_triangle(r);
   if (cmd == "{") r.fail("'{' without an 'x' or 'xs' before it");
   r.fail("unknown command " + quote_excerpt(cmd));
 }
@@ -687,6 +689,63 @@ void Parser::sphere(Reader& r) {
   (sub ? sub->spheres : out_.scene.spheres).push_back(s);
 }
 
+// `tpa N`: N keys, each a time and 3 rows of x y z nx ny nz (docs/bart-format.md, "Animated
+// triangles"). Every `tpa` of one space goes into that space's deforming sub-scene.
+void Parser::animated_triangle(Reader& r) {
+  const long n = r.count("animated triangle key count", 1);
+  std::vector<AffTriangleKey> keys(static_cast<size_t>(n));
+  const glm::dmat3 normal_from_local = glm::transpose(glm::inverse(glm::dmat3(blocks_.back().space_from_local)));
+  for (AffTriangleKey& k : keys) {
+    k.time = float(r.number("animated triangle key time"));
+    if (&k != keys.data() && k.time < (&k - 1)->time)
+      r.fail("animated triangle key times must not decrease (" + std::to_string((&k - 1)->time) + " then " +
+             std::to_string(k.time) + ")");
+    for (int c = 0; c < 3; ++c) {
+      const DVec3 p = r.vec3("animated triangle vertex");
+      const DVec3 nrm = r.vec3("animated triangle normal");
+      // BART's reference keeps every real as a 32-bit float.
+      k.position[c] = to_space(DVec3(as_float(p.x), as_float(p.y), as_float(p.z)));
+      k.normal[c] = Vec3(normal_from_local * DVec3(as_float(nrm.x), as_float(nrm.y), as_float(nrm.z)));
+      if (!within_coordinate_limit(k.position[c])) r.fail("an animated triangle vertex beyond ±1e18");
+    }
+  }
+  const int transform = blocks_.back().transform;
+  auto [it, added] = tpa_by_transform_.try_emplace(transform, out_.animated_triangles.size());
+  if (added) {
+    const std::string name = transform < 0 ? "tpa" : out_.transforms[size_t(transform)].name + "/tpa";
+    AffAnimatedTriangles set;
+    set.sub_scene = uint32_t(out_.scene.sub_scenes.size());
+    set.first_key.push_back(0);
+    out_.animated_triangles.push_back(std::move(set));
+    SubScene sub{name, {}, {}};
+    sub.meshes.emplace_back();
+    MeshObject& o = sub.meshes.back();
+    o.name = name;
+    o.group = name;
+    o.mesh.source = r.path() + ":" + std::to_string(r.line());
+    out_.scene.sub_scenes.push_back(std::move(sub));
+    Instance instance;
+    instance.name = name;
+    instance.sub_scene = out_.animated_triangles.back().sub_scene;
+    if (transform >= 0) out_.transforms[size_t(transform)].tpa_instance = int(out_.scene.instances.size());
+    out_.scene.instances.push_back(instance);
+  }
+  AffAnimatedTriangles& set = out_.animated_triangles[it->second];
+  MeshObject& o = out_.scene.sub_scenes[set.sub_scene].meshes[0];
+  const uint32_t v = uint32_t(o.mesh.positions.size());
+  const bool mirrored = glm::determinant(glm::dmat3(blocks_.back().space_from_local)) < 0.0;
+  o.mesh.triangles.push_back(mirrored ? glm::uvec3(v, v + 2, v + 1) : glm::uvec3(v, v + 1, v + 2));
+  o.triangle_material.push_back(material_index(-1));
+  Vec3 position[3], normal[3];
+  evaluate_animated_triangle(keys.data(), keys.size(), out_.start_time, position, normal);
+  for (int c = 0; c < 3; ++c) {
+    o.mesh.positions.push_back(position[c]);
+    o.mesh.normals.push_back(normal[c]);
+  }
+  set.keys.insert(set.keys.end(), keys.begin(), keys.end());
+  set.first_key.push_back(uint32_t(set.keys.size()));
+}
+
 // Checks braces, binds names to `k` blocks and derives the settings the file implies.
 void Parser::finish(const std::string& root) {
   if (blocks_.size() > 1)
@@ -770,6 +829,42 @@ void AffScene::apply(double seconds, Scene& target) const {
   for (const AffAnimatedLight& l : animated_lights) {
     const AffAnimation& a = animations[size_t(l.animation)];
     if (!a.translation.empty()) target.lights[size_t(l.light)].position = Vec3(a.translation[0].evaluate(seconds));
+  }
+  for (size_t i = 0; i < transforms.size(); ++i)
+    if (transforms[i].tpa_instance >= 0)
+      target.instances[size_t(transforms[i].tpa_instance)].world_from_object = glm::mat4(world[i]);
+  for (const AffAnimatedTriangles& set : animated_triangles) {
+    Mesh& mesh = target.sub_scenes.at(set.sub_scene).meshes.at(0).mesh;
+    ZK_ASSERT(mesh.positions.size() == 3 * set.triangle_count(), "the scene is this AFF scene (or a copy of it)");
+    for (size_t t = 0; t < set.triangle_count(); ++t)
+      evaluate_animated_triangle(set.keys.data() + set.first_key[t], set.first_key[t + 1] - set.first_key[t], seconds,
+                                 &mesh.positions[3 * t], &mesh.normals[3 * t]);
+  }
+}
+
+void evaluate_animated_triangle(const AffTriangleKey* keys, size_t count, double seconds, Vec3 position[3],
+                                Vec3 normal[3]) {
+  ZK_ASSERT(count > 0, "an animated triangle without keys");
+  // The first key with a time after t: the pair is (b - 1, b).
+  const AffTriangleKey* b =
+      std::upper_bound(keys, keys + count, seconds, [](double t, const AffTriangleKey& k) { return t < k.time; });
+  if (b == keys || b == keys + count) {  // t before the first time (or at it, with one key), or at/after the last
+    const AffTriangleKey& k = b == keys ? keys[0] : keys[count - 1];
+    for (int c = 0; c < 3; ++c) {
+      position[c] = k.position[c];
+      const float len = glm::length(k.normal[c]);
+      normal[c] = len > 0.0f ? k.normal[c] / len : Vec3(0.0f);
+    }
+    return;
+  }
+  const AffTriangleKey& a = *(b - 1);
+  const double s = (seconds - double(a.time)) / (double(b->time) - double(a.time));  // a.time <= t < b.time
+  for (int c = 0; c < 3; ++c) {
+    const DVec3 p = DVec3(a.position[c]) + s * (DVec3(b->position[c]) - DVec3(a.position[c]));
+    const DVec3 n = DVec3(a.normal[c]) + s * (DVec3(b->normal[c]) - DVec3(a.normal[c]));
+    const double len = glm::length(n);
+    position[c] = Vec3(p);
+    normal[c] = len > 0.0 ? Vec3(n / len) : Vec3(0.0f);
   }
 }
 

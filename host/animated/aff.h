@@ -18,8 +18,12 @@
 //   chain of static and animated transforms above it, evaluated at t.
 // - One AFF geometry command (`m`, `p`, `pp`, `tt`, `ttp`, `c`) is one MeshObject.
 // - Materials: see aff.cpp (material_from_fm); textures modulate the colour.
-// Not supported (InputError naming the line): `tpa` animated triangles and `visibility` keys
-// (Instance has no way to deform or hide), a sphere under a non-uniform scale.
+// - `tpa` animated triangles: every `tpa` of one space (inside one `x` block, or outside all)
+//   goes into one deforming SubScene ("<x name>/tpa", or "tpa"), one MeshObject of 3 vertices
+//   per triangle, placed by an instance of its own (the `x` block's transform); apply(t)
+//   rewrites its vertices (AffAnimatedTriangles), the renderer rebuilds its tree each frame.
+// Not supported (InputError naming the line): `visibility` keys (Instance has no way to
+// hide), a sphere under a non-uniform scale.
 #pragma once
 
 #include <string>
@@ -49,7 +53,35 @@ struct AffTransform {
   glm::dmat4 parent_from_block{1.0};    // the `xs` chain between the parent's space and this block
   int animation = -1;                   // index into AffScene::animations; -1: identity
   int instance = -1;                    // index into Scene::instances; -1: no geometry of its own
+  int tpa_instance = -1;                // the instance of its `tpa` triangles' sub-scene; -1: none
 };
+
+// One key of a `tpa` triangle: its time and its corners, in the space of the sub-scene it lies
+// in (the static `xs` chain applied); normals by that chain's inverse transpose, not normalised.
+struct AffTriangleKey {
+  float time = 0.0f;
+  Vec3 position[3];
+  Vec3 normal[3];
+};
+
+// The `tpa` triangles of one space, all in scene.sub_scenes[sub_scene].meshes[0]: vertex 3i + k
+// is corner k of triangle i (the triangle's indices turned over under a mirroring chain), its
+// keys keys[first_key[i] … first_key[i + 1]).
+struct AffAnimatedTriangles {
+  uint32_t sub_scene = 0;
+  std::vector<uint32_t> first_key;  // triangles + 1 entries
+  std::vector<AffTriangleKey> keys;
+
+  size_t triangle_count() const { return first_key.empty() ? 0 : first_key.size() - 1; }
+};
+
+// A `tpa` triangle at time t, as BART's reference evaluates it (docs/bart-format.md,
+// "Animated triangles"): the first key's corners at or before the first time, the last's at
+// or after the last time, else the linear interpolation between keys a and a + 1 with
+// time_a <= t < time_a+1, normals normalised after (a zero one stays zero: the renderer then
+// shades with the face normal). Keys in non-decreasing time order, at least one.
+void evaluate_animated_triangle(const AffTriangleKey* keys, size_t count, double seconds, Vec3 position[3],
+                                Vec3 normal[3]);
 
 // An `la name …` light that a `k name` block moves (translation only, as BART's reference).
 struct AffAnimatedLight {
@@ -68,13 +100,14 @@ struct AffScene {
   std::vector<AffAnimation> animations;
   std::vector<AffTransform> transforms;
   std::vector<AffAnimatedLight> animated_lights;
+  std::vector<AffAnimatedTriangles> animated_triangles;
   int camera_animation = -1;   // the `k camera` block; -1: the camera of `v`, static
 
   double frame_time(int frame) const;
 
   // Writes every instance's world_from_object, the camera (from `k camera`, channels it lacks
-  // kept from `v`) and the animated lights' positions for time `seconds`. `scene` is this
-  // scene or a copy of it (same instances and lights).
+  // kept from `v`), the animated lights' positions and the `tpa` triangles' vertices for time
+  // `seconds`. `scene` is this scene or a copy of it (same instances, lights, sub-scenes).
   void apply(double seconds, Scene& scene) const;
 
   // World from the space of transforms[index] at `seconds`.

@@ -51,17 +51,21 @@ void AnimatedScene::apply(double seconds) {
     for (size_t p = 0; p < pc.part_node.size(); ++p)
       scene.instances[pc.first_instance + p].world_from_object =
           pc.world_from_character * pose[static_cast<size_t>(pc.part_node[p])];
+    if (pc.skin_sub_scene < 0) continue;
+    scene.instances[pc.skin_instance].world_from_object = pc.world_from_character;
+    std::vector<MeshObject>& meshes = scene.sub_scenes[static_cast<size_t>(pc.skin_sub_scene)].meshes;
+    for (size_t k = 0; k < pc.skins.size(); ++k) pc.skins[k].skin(pose, meshes[k].mesh);
   }
 }
 
 void AnimatedScene::add_character(const std::string& name, const std::string& path,
                                   const glm::mat4& world_from_character, const std::string& clip, int clip_index,
-                                  bool cycle) {
+                                  bool cycle, Skinning skinning) {
   PlacedCharacter pc;
   pc.name = name;
   pc.world_from_character = world_from_character;
   CharacterParts parts;
-  pc.character = load_character(path, scene, &parts);
+  pc.character = load_character(path, scene, &parts, skinning);
   if (!pc.character.clips.empty()) {
     if (cycle) pc.character.cycle_all();
     else if (!clip.empty()) pc.character.play(clip);
@@ -76,6 +80,25 @@ void AnimatedScene::add_character(const std::string& name, const std::string& pa
     scene.sub_scenes.push_back(std::move(parts.parts[p]));
     scene.instances.push_back(in);
   }
+  if (!parts.skins.empty()) {
+    SubScene sub{name + "/skin", {}, {}};
+    for (const SkinnedMesh& skin : parts.skins) {
+      MeshObject o;
+      o.name = skin.name;
+      o.mesh = skin.bind;  // UVs and triangles; apply() writes positions and normals
+      o.triangle_material = skin.triangle_material;
+      sub.meshes.push_back(std::move(o));
+    }
+    pc.skin_sub_scene = static_cast<int>(scene.sub_scenes.size());
+    pc.skin_instance = scene.instances.size();
+    Instance in;
+    in.name = sub.name;
+    in.sub_scene = static_cast<uint32_t>(scene.sub_scenes.size());
+    scene.sub_scenes.push_back(std::move(sub));
+    scene.instances.push_back(in);
+    deforming.push_back(static_cast<uint32_t>(pc.skin_sub_scene));
+    pc.skins = std::move(parts.skins);
+  }
   characters.push_back(std::move(pc));
   apply(start_time);
   const double seconds = cycle_seconds(characters.back().character);
@@ -85,7 +108,7 @@ void AnimatedScene::add_character(const std::string& name, const std::string& pa
   }
 }
 
-AnimatedScene load_animated_scene(const std::string& path) {
+AnimatedScene load_animated_scene(const std::string& path, Skinning skinning) {
   AnimatedScene a;
   const std::string ext = lower_extension(path);
   if (ext == ".aff") {
@@ -95,6 +118,7 @@ AnimatedScene load_animated_scene(const std::string& path) {
     a.start_time = a.aff->start_time;
     a.end_time = a.aff->end_time;
     a.frame_count = a.aff->frame_count;
+    for (const AffAnimatedTriangles& tpa : a.aff->animated_triangles) a.deforming.push_back(tpa.sub_scene);
     a.apply(a.start_time);
     return a;
   }
@@ -102,7 +126,7 @@ AnimatedScene load_animated_scene(const std::string& path) {
   const bool animated_3ds = ext == ".3ds" && assimp_import::read(path, false).scene->mNumAnimations > 0;
   if (ext == ".ms3d" || ext == ".glb" || ext == ".gltf" || animated_3ds) {
     a.scene.source = path;
-    a.add_character(std::filesystem::path(path).stem().string(), path, glm::mat4(1.0f));
+    a.add_character(std::filesystem::path(path).stem().string(), path, glm::mat4(1.0f), "", -1, false, skinning);
     // Frame the character as it stands at time 0, lit from above and in front.
     Bounds3 bounds;
     for (const Instance& in : a.scene.instances)
@@ -121,7 +145,7 @@ AnimatedScene load_animated_scene(const std::string& path) {
     a.scene = std::move(file.scene);
     for (const CharacterSpec& c : file.characters) {
       try {
-        a.add_character(c.name, c.model, c.world_from_object, c.clip, c.clip_index, c.cycle);
+        a.add_character(c.name, c.model, c.world_from_object, c.clip, c.clip_index, c.cycle, skinning);
       } catch (const Error& e) {
         throw InputError(c.file, c.line, std::string("character '") + c.name + "': " + e.what());
       }

@@ -7,6 +7,7 @@
 //   Renderer renderer(cl, a.scene);
 //   for (int f = 0; f < a.frame_count; ++f) {
 //     a.apply(a.frame_time(f));
+//     renderer.update_sub_scenes(a.scene.sub_scenes, a.deforming);  // vertices that moved
 //     renderer.set_instances(a.scene.instances);
 //     renderer.set_camera(a.scene.camera);
 //     renderer.set_lights(a.scene.lights);
@@ -21,6 +22,7 @@
 #include <glm/glm.hpp>
 
 #include "host/anim/animation.h"
+#include "host/anim/character_import.h"
 #include "host/scene/scene.h"
 
 namespace zrak {
@@ -35,6 +37,11 @@ struct PlacedCharacter {
   glm::mat4 world_from_character{1.0f};
   std::vector<int> part_node;  // per part
   size_t first_instance = 0;   // the parts' instances are scene.instances[first_instance …]
+  // Skinning::kSmooth: the skinned meshes, all in one deforming sub-scene (MeshObject k is
+  // skins[k], skinned in the character's space), placed by world_from_character; -1: none.
+  std::vector<SkinnedMesh> skins;
+  int skin_sub_scene = -1;
+  size_t skin_instance = 0;
 };
 
 class AnimatedScene {
@@ -44,6 +51,10 @@ class AnimatedScene {
   double start_time = 0.0, end_time = 0.0;
   int frame_count = 1;
   std::vector<PlacedCharacter> characters;
+  // Sub-scenes whose vertices apply(t) rewrites (same topology every frame): BART's animated
+  // triangles (`tpa`), characters' smooth skins. The renderer rebuilds their kd-trees each
+  // frame (Renderer::update_sub_scenes).
+  std::vector<uint32_t> deforming;
 
   AnimatedScene();
   ~AnimatedScene();
@@ -54,11 +65,14 @@ class AnimatedScene {
   double frame_time(int frame) const;
   void apply(double seconds);
 
-  // Adds a character's parts to `scene` as sub-scenes + instances, posed at the start time.
-  // It plays `clip` (a name; or clip_index when the name is empty; or the first clip) in a
-  // loop, or with `cycle` every clip in turn.
+  // Adds a character's parts to `scene` as sub-scenes + instances, posed at the start time:
+  // rigid parts only (Skinning::kRigid), or its skinned meshes as one deforming sub-scene
+  // (kSmooth, linear blend skinning; character_import.h). It plays `clip` (a name; or
+  // clip_index when the name is empty; or the first clip) in a loop, or with `cycle` every
+  // clip in turn.
   void add_character(const std::string& name, const std::string& path, const glm::mat4& world_from_character,
-                     const std::string& clip = "", int clip_index = -1, bool cycle = false);
+                     const std::string& clip = "", int clip_index = -1, bool cycle = false,
+                     Skinning skinning = Skinning::kRigid);
 
   // The AFF animation behind `scene`, when it came from an AFF file.
   std::unique_ptr<AffScene> aff;
@@ -67,6 +81,7 @@ class AnimatedScene {
 // .aff: BART; .ms3d, .glb, .gltf, a .3ds with keyframer tracks: a character alone, framed by
 // the camera and lit; .json:
 // the scene with its "characters"; anything else load_scene() reads: a static scene.
-AnimatedScene load_animated_scene(const std::string& path);
+// `skinning`: how characters' skinned meshes move (rigid parts or smooth skins).
+AnimatedScene load_animated_scene(const std::string& path, Skinning skinning = Skinning::kRigid);
 
 }  // namespace zrak

@@ -3,6 +3,7 @@
 
 #include <CL/cl.h>
 
+#include <algorithm>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -59,6 +60,34 @@ class ClBuffer {
       throw;
     }
     unmap();
+  }
+
+  // Writes `count` elements at element `offset` (blocking); the buffer must hold them already.
+  void write_range(const ClContext& cl, size_t offset, const T* data, size_t count) {
+    ZK_ASSERT(offset + count <= size_, "a write past the end of a buffer");
+    if (count > 0)
+      ZK_CL_CHECK(clEnqueueWriteBuffer(cl.queue(), mem_.get(), CL_TRUE, offset * sizeof(T), count * sizeof(T), data,
+                                       0, nullptr, nullptr));
+  }
+
+  // Grows the buffer to `count` elements keeping the first size() where they are (a device-side
+  // copy into a new allocation of at least 1.5× the old capacity when it must move); the
+  // elements past the old size are undefined.
+  void grow_preserving(const ClContext& cl, size_t count, cl_mem_flags flags = CL_MEM_READ_WRITE) {
+    if (!mem_) return reserve(cl, count, flags);
+    if (count <= capacity_) {
+      size_ = std::max(size_, count);
+      return;
+    }
+    ClBuffer<T> bigger;
+    bigger.allocate(cl, std::max(count, capacity_ + capacity_ / 2), flags);
+    if (size_ > 0)
+      ZK_CL_CHECK(clEnqueueCopyBuffer(cl.queue(), mem_.get(), bigger.mem_.get(), 0, 0, size_ * sizeof(T), 0, nullptr,
+                                      nullptr));
+    ZK_CL_CHECK(clFinish(cl.queue()));
+    mem_ = std::move(bigger.mem_);
+    capacity_ = bigger.capacity_;
+    size_ = count;
   }
 
   void download(const ClContext& cl, T* out, size_t count) const {

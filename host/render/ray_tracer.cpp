@@ -62,7 +62,55 @@ RayTracer::RayTracer(ClContext& cl, const std::vector<SubSceneAccel>& sub_scenes
       write_sub_scene_records(sub_scenes, sub_scenes_, nodes, leaves);
     });
   });
+  for (const SubSceneAccel& a : sub_scenes) {
+    node_room_.push_back(static_cast<uint32_t>(a.tree.nodes.size()));
+    leaf_room_.push_back(static_cast<uint32_t>(a.tree.leaf_primitives.size()));
+  }
+  node_end_ = sub_scenes_.node_count;
+  leaf_end_ = sub_scenes_.leaf_count;
   set_instances({});
+}
+
+double RayTracer::replace_sub_scene(size_t index, const SubSceneAccel& accel) {
+  const auto t0 = std::chrono::steady_clock::now();
+  ZK_ASSERT(index < sub_scenes_.spans.size(), "replace_sub_scene: no such sub-scene");
+  DevSubScenes::Span& span = sub_scenes_.spans[index];
+  if (accel.primitive_count() != span.primitive_count || accel.triangle_count != span.triangle_count)
+    throw Error("sub-scene " + std::to_string(index) + ": a deforming sub-scene keeps its primitives (" +
+                std::to_string(span.triangle_count) + " triangles, " +
+                std::to_string(span.primitive_count - span.triangle_count) + " spheres), got " +
+                std::to_string(accel.triangle_count) + " and " +
+                std::to_string(accel.primitive_count() - accel.triangle_count));
+  if (kd_stack_ > 0 && accel.tree.stats.depth + 1 > kd_stack_)
+    throw Error("sub-scene " + std::to_string(index) + ": its new kd-tree is " + std::to_string(accel.tree.stats.depth) +
+                " deep, deeper than the traversal program's stack of " + std::to_string(kd_stack_));
+  const size_t nodes = accel.tree.nodes.size(), leaves = accel.tree.leaf_primitives.size();
+  if (static_cast<uint64_t>(node_end_) + nodes + nodes / 4 + 16 >= ZK_MISS ||
+      static_cast<uint64_t>(leaf_end_) + leaves + leaves / 4 + 16 >= ZK_MISS)
+    throw Error("the sub-scenes hold more nodes or leaf entries than 32-bit indices number");
+  if (nodes > node_room_[index]) {  // moves to the end, with slack
+    node_room_[index] = static_cast<uint32_t>(nodes + nodes / 4 + 16);
+    span.node_base = static_cast<uint32_t>(node_end_);
+    node_end_ += node_room_[index];
+    nodes_.grow_preserving(cl_, node_end_);
+  }
+  if (leaves > leaf_room_[index]) {
+    leaf_room_[index] = static_cast<uint32_t>(leaves + leaves / 4 + 16);
+    span.leaf_base = static_cast<uint32_t>(leaf_end_);
+    leaf_end_ += leaf_room_[index];
+    leaf_primitives_.grow_preserving(cl_, leaf_end_);
+  }
+  span.bounds = accel.tree.bounds;
+  nodes_.write_range(cl_, span.node_base, accel.tree.nodes.data(), nodes);
+  std::vector<DevPrimitive> records(leaves);
+  for (size_t i = 0; i < leaves; ++i) {
+    const zk_u32 id = accel.tree.leaf_primitives[i];
+    ZK_ASSERT(id < accel.primitives.size(), "a leaf entry past the sub-scene's primitives");
+    records[i] = accel.primitives[id];
+    records[i].b.w = ZK_AS_FLOAT(id);
+  }
+  leaf_primitives_.write_range(cl_, span.leaf_base, records.data(), leaves);
+  return ms_since(t0);
 }
 
 RayTracer::UpdateTimes RayTracer::set_instances(const std::vector<InstancePlacement>& instances) {

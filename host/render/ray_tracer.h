@@ -61,6 +61,17 @@ class RayTracer {
   };
   UpdateTimes set_instances(const std::vector<InstancePlacement>& instances);
   const std::vector<DevInstance>& instances() const { return instance_records_; }
+
+  // Geometry whose vertices move (docs/architecture.md, "Deforming sub-scenes"): sub-scene
+  // `index` gets a new tree over new primitive records, the same primitives in number and
+  // kind (triangles, spheres) as before. Its nodes and leaf records are rewritten where they
+  // were when they fit there, else appended past every other sub-scene's (the buffers grow
+  // with a device-side copy, 1.5× at a time, so a tree that keeps growing moves rarely), with
+  // a quarter of slack for the next frames. Call set_instances() after it: the instance
+  // records and the top level take the sub-scene's new place and bounds from there. At
+  // packet width 1 the tree may be at most kd_stack() - 1 deep (build it with max_depth so);
+  // a deeper one, or other counts, is an Error. Returns the upload's milliseconds.
+  double replace_sub_scene(size_t index, const SubSceneAccel& accel);
   const ClBuffer<DevInstance>& instance_buffer() const { return instances_; }
   const Tlas& tlas() const { return tlas_; }
   const DevSubScenes::Span& sub_scene(size_t i) const { return sub_scenes_.spans.at(i); }
@@ -110,6 +121,9 @@ class RayTracer {
   ClBuffer<zk_u32> sort_counts_, order_;
   ClBuffer<uint16_t> sort_keys_;
   DevSubScenes sub_scenes_;                 // spans kept; nodes and leaves live on the device
+  // replace_sub_scene(): the records each sub-scene's place holds, and the buffers' used ends.
+  std::vector<uint32_t> node_room_, leaf_room_;
+  size_t node_end_ = 0, leaf_end_ = 0;
   ClBuffer<DevKdNode> nodes_;               // every sub-scene's tree
   ClBuffer<DevPrimitive> leaf_primitives_;  // Wald records in leaf order (flatten_sub_scenes)
   std::vector<DevInstance> instance_records_;

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "host/core/check.h"
+#include "host/core/timing.h"
 #include "host/device/flatten.h"
 #include "host/accel/ray_sets.h"
 
@@ -224,6 +225,12 @@ Renderer::Renderer(const std::vector<ClContext*>& devices, const Scene& scene, i
     for (ClContext* cl : devices) devices_.push_back(std::make_unique<Device>(*cl, accels, packet_width));
   }
   const DevShading shading = flatten_shading(geometry_);
+  for (size_t g = 0, base = 0, sphere_base = 0; g < geometry_.size(); ++g) {
+    const Mesh& m = geometry_[g].mesh;
+    geometry_spans_.push_back({base, m.positions.size(), m.triangle_count(), sphere_base, geometry_[g].spheres.size()});
+    base += m.positions.size();
+    sphere_base += geometry_[g].spheres.size();
+  }
   geometry_ = {};
   const std::vector<DevMaterial> materials = flatten_materials(scene.materials);
   const DevTextureSet textures = flatten_textures(scene.textures);
@@ -312,6 +319,55 @@ RayTracer::UpdateTimes Renderer::set_instances(const std::vector<Instance>& inst
   // Secondary rays leave surfaces this far: a scale-relative epsilon of the whole scene.
   const Bounds3& b = tracer().tlas().bounds;
   ray_epsilon_ = 1e-4f * std::max(1e-6f, b.empty() ? 0.0f : 0.5f * glm::length(b.extent()));
+  return times;
+}
+
+Renderer::DeformTimes Renderer::update_sub_scenes(const std::vector<SubScene>& sub_scenes,
+                                                  const std::vector<uint32_t>& which) {
+  DeformTimes times;
+  for (const uint32_t s : which) {
+    if (s >= sub_scenes.size() || s + 1 >= geometry_spans_.size())
+      throw Error("deforming sub-scene " + std::to_string(s) + " does not exist");
+    const SubScene& sub = sub_scenes[s];
+    const GeometrySpan& span = geometry_spans_[s + 1];
+    auto t0 = std::chrono::steady_clock::now();
+    const SceneGeometry g = bake_geometry(sub.meshes, sub.spheres, scene_path_ + " (sub-scene '" + sub.name + "')");
+    if (g.mesh.positions.size() != span.vertices || g.mesh.triangle_count() != span.triangles ||
+        g.spheres.size() != span.spheres)
+      throw Error(scene_path_ + ": deforming sub-scene '" + sub.name + "' changed its topology (" +
+                  std::to_string(span.vertices) + " vertices, " + std::to_string(span.triangles) + " triangles, " +
+                  std::to_string(span.spheres) + " spheres at first; now " + std::to_string(g.mesh.positions.size()) +
+                  ", " + std::to_string(g.mesh.triangle_count()) + ", " + std::to_string(g.spheres.size()) + ")");
+    std::vector<zk_f4> positions(span.vertices), normals(span.vertices);
+    for (size_t v = 0; v < span.vertices; ++v) {
+      const Vec3& p = g.mesh.positions[v];
+      const Vec3& n = g.mesh.normals[v];
+      positions[v] = {p.x, p.y, p.z, 0.0f};
+      normals[v] = {n.x, n.y, n.z, 0.0f};
+    }
+    std::vector<zk_f4> spheres;
+    for (const Sphere3& sp : g.spheres) spheres.push_back({sp.center.x, sp.center.y, sp.center.z, sp.radius});
+    times.bake_ms += ms_since(t0);
+    t0 = std::chrono::steady_clock::now();
+    // At packet width 1 the program's traversal stack bounds the depth (RayTracer::replace_sub_scene).
+    KdBuildOptions options;
+    for (const std::unique_ptr<Device>& d : devices_)
+      if (d->tracer_.kd_stack() > 0)
+        options.max_depth = options.max_depth > 0 ? std::min(options.max_depth, d->tracer_.kd_stack() - 1)
+                                                  : d->tracer_.kd_stack() - 1;
+    const SubSceneAccel accel = build_sub_scene_accel(g.mesh, g.spheres, options);
+    tree_stats_.at(s + 1) = accel.tree.stats;
+    times.build_ms += ms_since(t0);
+    for (const std::unique_ptr<Device>& d : devices_) {
+      t0 = std::chrono::steady_clock::now();
+      d->tracer_.replace_sub_scene(s + 1, accel);
+      d->positions_.write_range(d->cl_, span.vertex_base, positions.data(), positions.size());
+      d->normals_.write_range(d->cl_, span.vertex_base, normals.data(), normals.size());
+      d->spheres_.write_range(d->cl_, span.sphere_base, spheres.data(), spheres.size());
+      times.upload_ms += ms_since(t0);
+    }
+  }
+  if (!which.empty()) reset_accumulation();
   return times;
 }
 

@@ -92,6 +92,17 @@ class Renderer {
   // renderer had (the camera: seen by the next accumulate()), so a caller may call them every
   // frame with the same values.
   RayTracer::UpdateTimes set_instances(const std::vector<Instance>& instances);
+  // Geometry whose vertices move (docs/architecture.md, "Deforming sub-scenes"), before
+  // set_instances each frame: scene sub-scenes `which` (indices into `sub_scenes`, the
+  // scene's) are baked again, their kd-trees rebuilt on the host and uploaded with their
+  // vertices' positions and normals. Each keeps its topology: the same meshes, vertex and
+  // triangle counts, spheres and materials as at construction (else an Error). Restarts the
+  // accumulation when `which` is not empty.
+  struct DeformTimes {
+    double bake_ms = 0.0, build_ms = 0.0, upload_ms = 0.0;  // upload: summed over the devices
+    double total_ms() const { return bake_ms + build_ms + upload_ms; }
+  };
+  DeformTimes update_sub_scenes(const std::vector<SubScene>& sub_scenes, const std::vector<uint32_t>& which);
   void set_camera(const Camera& camera) { camera_ = camera; }
   void set_lights(const std::vector<Light>& lights);
 
@@ -150,6 +161,12 @@ class Renderer {
   SetupTimes setup_times_;  // before geometry_: its initializer fills it
   std::vector<SceneGeometry> geometry_;  // static, then each sub-scene (released once uploaded)
   std::vector<KdBuildStats> tree_stats_;
+  // Per geometry (static, then each sub-scene): its first vertex and sphere in the shading
+  // arrays, and its vertex, triangle and sphere counts (update_sub_scenes checks the topology against them).
+  struct GeometrySpan {
+    size_t vertex_base = 0, vertices = 0, triangles = 0, sphere_base = 0, spheres = 0;
+  };
+  std::vector<GeometrySpan> geometry_spans_;
   std::vector<std::unique_ptr<Device>> devices_;  // the first resolves the image
   float ray_epsilon_ = 0.0f;
 

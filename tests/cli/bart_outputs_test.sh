@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # bart_outputs_test.sh ZRAK AFF DIR: `zrak bart AFF --frames 0:2 --size 20x12 --rebuild --csv
 # DIR/times.csv --out DIR/frames` (tools/zrak/animate.cpp), then its files opened:
-# - times.csv: the header frame,seconds,animate_ms,tlas_ms,upload_ms,render_ms,rebuild_ms,rays;
+# - times.csv: the header frame,seconds,animate_ms,tlas_ms,upload_ms,render_ms,rebuild_ms,rays,deform_ms;
 #   one row per frame 0, 1, 2 in order; seconds from 0 in equal positive steps; every time
 #   a finite number ≥ 0, render and (with --rebuild) rebuild > 0; at least one camera ray
 #   per pixel (rays ≥ 240);
@@ -20,7 +20,7 @@ echo "$out"
 grep -q "frames 0:2 of [0-9]*, ${w}x$h," <<<"$out" || fail "the summary does not say frames 0:2 at ${w}x$h"
 
 csv=$dir/times.csv
-expect_csv_header "$csv" "frame,seconds,animate_ms,tlas_ms,upload_ms,render_ms,rebuild_ms,rays"
+expect_csv_header "$csv" "frame,seconds,animate_ms,tlas_ms,upload_ms,render_ms,rebuild_ms,rays,deform_ms"
 awk -F, -v pixels=$((w * h)) '
   function bad(msg) { print "FAIL: row " NR - 1 ": " msg ": " $0; failed = 1; exit 1 }
   function num(x) { return x ~ /^[0-9]*\.?[0-9]+$/ }

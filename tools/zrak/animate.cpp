@@ -18,7 +18,7 @@
 namespace zrak::cli {
 
 int run_render_animation(const RenderOptions& o) {
-  AnimatedScene a = load_animated_scene(o.input);
+  AnimatedScene a = load_animated_scene(o.input, parse_skinning(o.skinning));
   const RenderSettings settings = settings_for(a.scene, o);
   const ClContexts devices(select_devices(o.device));
   Renderer renderer(devices.get(), a.scene);

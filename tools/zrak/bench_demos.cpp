@@ -104,6 +104,7 @@ Summary measure_fps(demo::Demo& d, AnimatedScene& a, Renderer& renderer, const R
     demo::DemoInput input;
     input.dt = 1.0 / 30.0;
     d.update(*t, input, a);
+    renderer.update_sub_scenes(a.scene.sub_scenes, a.deforming);
     renderer.set_instances(a.scene.instances);
     renderer.set_camera(a.scene.camera);
     RenderStats stats;

@@ -24,6 +24,7 @@ struct RenderOptions {
   bool has_time = false;  // --time: one frame of an animated scene at `time` seconds
   double time = 0.0;
   std::string frames;     // --frames A:B (or all): a sequence, `out` a pattern with %d
+  std::string skinning = "smooth";  // --skinning: characters' skins rigid or smooth
 };
 int run_render(const RenderOptions& o);
 // Scene settings with the options' overrides.

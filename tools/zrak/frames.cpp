@@ -62,6 +62,7 @@ FrameTimes render_frame(AnimatedScene& a, Renderer& renderer, const RenderSettin
   auto t0 = Clock::now();
   a.apply(t);
   ft.animate_ms = ms_since(t0);
+  ft.deform_ms = renderer.update_sub_scenes(a.scene.sub_scenes, a.deforming).total_ms();
   const RayTracer::UpdateTimes update = renderer.set_instances(a.scene.instances);
   ft.tlas_ms = update.tlas_ms;
   ft.upload_ms = update.upload_ms;
@@ -75,11 +76,11 @@ FrameTimes render_frame(AnimatedScene& a, Renderer& renderer, const RenderSettin
 }
 
 void print_summary(const std::vector<FrameTimes>& frames, double total_ms, bool rebuild) {
-  std::vector<double> anim, tlas, upload, update, render, flat;
+  std::vector<double> anim, deform, tlas, upload, update, render, flat;
   size_t rays = 0;
   double render_total = 0.0, update_total = 0.0;
   for (const FrameTimes& f : frames) {
-    anim.push_back(f.animate_ms), tlas.push_back(f.tlas_ms), upload.push_back(f.upload_ms);
+    anim.push_back(f.animate_ms), deform.push_back(f.deform_ms), tlas.push_back(f.tlas_ms), upload.push_back(f.upload_ms);
     update.push_back(f.update_ms()), render.push_back(f.render_ms), flat.push_back(f.rebuild_ms);
     rays += f.rays;
     render_total += f.render_ms;
@@ -97,6 +98,9 @@ void print_summary(const std::vector<FrameTimes>& frames, double total_ms, bool 
   std::printf("    update: animation %.3f %s, top level %.3f %s, upload %.3f %s; total %.3f\n", median(anim),
               range(anim).c_str(), median(tlas), range(tlas).c_str(), median(upload), range(upload).c_str(),
               median(update));
+  if (!deform.empty() && *std::max_element(deform.begin(), deform.end()) > 0.0)
+    std::printf("    deforming sub-scenes (bake + kd-tree + upload, in the update): %.3f %s\n", median(deform),
+                range(deform).c_str());
   std::printf("    render: %.1f %s\n", median(render), range(render).c_str());
   if (rebuild)
     std::printf("    one flat kd-tree rebuilt instead (bake every instance + build): %.1f %s — %.0f× the update\n",
@@ -104,11 +108,11 @@ void print_summary(const std::vector<FrameTimes>& frames, double total_ms, bool 
 }
 
 void write_csv(const std::string& path, const std::vector<FrameTimes>& frames) {
-  std::string text = "frame,seconds,animate_ms,tlas_ms,upload_ms,render_ms,rebuild_ms,rays\n";
+  std::string text = "frame,seconds,animate_ms,tlas_ms,upload_ms,render_ms,rebuild_ms,rays,deform_ms\n";
   char line[256];
   for (const FrameTimes& f : frames) {
-    std::snprintf(line, sizeof line, "%d,%.6f,%.4f,%.4f,%.4f,%.3f,%.3f,%zu\n", f.frame, f.seconds, f.animate_ms,
-                  f.tlas_ms, f.upload_ms, f.render_ms, f.rebuild_ms, f.rays);
+    std::snprintf(line, sizeof line, "%d,%.6f,%.4f,%.4f,%.4f,%.3f,%.3f,%zu,%.4f\n", f.frame, f.seconds,
+                  f.animate_ms, f.tlas_ms, f.upload_ms, f.render_ms, f.rebuild_ms, f.rays, f.deform_ms);
     text += line;
   }
   write_file_atomic(path, text.data(), text.size());

@@ -1,7 +1,8 @@
 // What `zrak render --time/--frames` (animate.cpp) and `zrak bart` (bart.cpp) share: frame
 // ranges and file patterns, one frame rendered and timed, the summary and the CSV.
-// Each frame: the animation (AnimatedScene::apply), the top level rebuilt and uploaded
-// (Renderer::set_instances), then the frame rendered; the first two are the update.
+// Each frame: the animation (AnimatedScene::apply), the deforming sub-scenes' trees rebuilt
+// and uploaded (Renderer::update_sub_scenes), the top level rebuilt and uploaded
+// (Renderer::set_instances), then the frame rendered; the first three are the update.
 #pragma once
 
 #include <string>
@@ -27,8 +28,9 @@ void create_parent_directory(const std::string& path);
 struct FrameTimes {
   int frame = 0;
   double seconds = 0.0, animate_ms = 0.0, tlas_ms = 0.0, upload_ms = 0.0, render_ms = 0.0, rebuild_ms = 0.0;
+  double deform_ms = 0.0;  // deforming sub-scenes: bake + kd-tree + upload (Renderer::update_sub_scenes)
   size_t rays = 0;
-  double update_ms() const { return animate_ms + tlas_ms + upload_ms; }
+  double update_ms() const { return animate_ms + deform_ms + tlas_ms + upload_ms; }
 };
 
 // One frame: animate, update the renderer, render (into *rgb).

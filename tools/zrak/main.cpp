@@ -55,6 +55,10 @@ int main(int argc, char** argv) {
   CLI::Option* frames_opt = render_cmd->add_option("--frames", render.frames,
       "Animated scenes: render frames A:B (or all) to -o DIR/frame_%04d.png");
   time_opt->excludes(frames_opt);
+  render_cmd->add_option("--skinning", render.skinning,
+                         "Characters (--time/--frames): smooth (linear blend skinning, the skin's kd-tree rebuilt "
+                         "every frame; the default) or rigid (each triangle carried by its heaviest bone)")
+      ->check(CLI::IsMember({"rigid", "smooth"}));
   render_cmd->add_option("--device", render.device,
                          "Device index or name substring, or several that share the frame: all, or a list such as 0,1 "
                          "(default: ZRAK_DEVICE, then the first GPU; --preview takes one)");

@@ -354,3 +354,225 @@ TEST_CASE("truncated or malformed character files give clear errors", "[anim]") 
 }
 
 }  // namespace zrak
+
+namespace zrak {
+namespace {
+
+// A two-bone arm written as glTF (a .gltf and its .bin): joint "root" at the origin, joint
+// "child" 1 up, bent about z by the clip "bend" from 0° (t = 0) to 90° (t = 1). Vertices:
+// v0 (0,0,0), v1 (1,0,0) on root; v2 (0,2,0), v3 (1,2,0) on child; v4 (1,1.5,0) half on each,
+// its normal (1,0,0), the others' (0,0,1).
+std::string write_two_bone_gltf(const test::TempDir& dir) {
+  std::vector<char> bin;
+  const auto put = [&](std::initializer_list<float> v) {
+    for (float f : v) bin.insert(bin.end(), reinterpret_cast<const char*>(&f), reinterpret_cast<const char*>(&f) + 4);
+  };
+  const auto put16 = [&](std::initializer_list<uint16_t> v) {
+    for (uint16_t u : v) bin.insert(bin.end(), reinterpret_cast<const char*>(&u), reinterpret_cast<const char*>(&u) + 2);
+  };
+  put({0, 0, 0, 1, 0, 0, 0, 2, 0, 1, 2, 0, 1, 1.5f, 0});                  // 0: positions, 60 bytes
+  put({0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1, 1, 0, 0});                     // 60: normals
+  put16({0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0});    // 120: joints, 40 bytes
+  put({1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 0.5f, 0.5f, 0, 0});  // 160: weights, 80 bytes
+  put16({0, 1, 4, 0, 4, 2, 4, 3, 2, 0});                                  // 240: indices (18 + 2 pad)
+  put({1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1,                     // 260: inverse binds
+       1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, -1, 0, 1});
+  const float s = std::sqrt(0.5f);
+  put({0, 1});                                                             // 388: key times
+  put({0, 0, 0, 1, 0, 0, s, s});                                           // 396: rotations
+  REQUIRE(bin.size() == 428);
+  std::ofstream(dir.file("arm.bin"), std::ios::binary).write(bin.data(), static_cast<long>(bin.size()));
+  const std::string gltf = R"({
+    "asset": {"version": "2.0"},
+    "scene": 0, "scenes": [{"nodes": [0, 1]}],
+    "nodes": [{"name": "skinned", "mesh": 0, "skin": 0}, {"name": "root", "children": [2]},
+              {"name": "child", "translation": [0, 1, 0]}],
+    "meshes": [{"name": "arm", "primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1, "JOINTS_0": 2,
+                "WEIGHTS_0": 3}, "indices": 4}]}],
+    "skins": [{"joints": [1, 2], "inverseBindMatrices": 5}],
+    "animations": [{"name": "bend", "channels": [{"sampler": 0, "target": {"node": 2, "path": "rotation"}}],
+                    "samplers": [{"input": 6, "output": 7, "interpolation": "LINEAR"}]}],
+    "buffers": [{"uri": "arm.bin", "byteLength": 428}],
+    "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 60}, {"buffer": 0, "byteOffset": 60, "byteLength": 60},
+                    {"buffer": 0, "byteOffset": 120, "byteLength": 40}, {"buffer": 0, "byteOffset": 160, "byteLength": 80},
+                    {"buffer": 0, "byteOffset": 240, "byteLength": 18}, {"buffer": 0, "byteOffset": 260, "byteLength": 128},
+                    {"buffer": 0, "byteOffset": 388, "byteLength": 8}, {"buffer": 0, "byteOffset": 396, "byteLength": 32}],
+    "accessors": [
+      {"bufferView": 0, "componentType": 5126, "count": 5, "type": "VEC3", "min": [0, 0, 0], "max": [1, 2, 0]},
+      {"bufferView": 1, "componentType": 5126, "count": 5, "type": "VEC3"},
+      {"bufferView": 2, "componentType": 5123, "count": 5, "type": "VEC4"},
+      {"bufferView": 3, "componentType": 5126, "count": 5, "type": "VEC4"},
+      {"bufferView": 4, "componentType": 5123, "count": 9, "type": "SCALAR"},
+      {"bufferView": 5, "componentType": 5126, "count": 2, "type": "MAT4"},
+      {"bufferView": 6, "componentType": 5126, "count": 2, "type": "SCALAR", "min": [0], "max": [1]},
+      {"bufferView": 7, "componentType": 5126, "count": 2, "type": "VEC4"}]
+  })";
+  const std::string path = dir.file("arm.gltf");
+  std::ofstream(path) << gltf;
+  return path;
+}
+
+// The skin vertex whose bind position is `bind`.
+size_t vertex_at(const SkinnedMesh& skin, const Vec3& bind) {
+  for (size_t v = 0; v < skin.bind.positions.size(); ++v)
+    if (glm::length(skin.bind.positions[v] - bind) < 1e-6f) return v;
+  FAIL("no skin vertex at (" << bind.x << ", " << bind.y << ", " << bind.z << ")");
+  return 0;
+}
+
+void check_near(const Vec3& got, const Vec3& want, float eps = 1e-5f) {
+  INFO("got (" << got.x << ", " << got.y << ", " << got.z << "), want (" << want.x << ", " << want.y << ", " << want.z
+               << ")");
+  CHECK(glm::length(got - want) <= eps);
+}
+
+// Every rigid part's triangles at `pose` (world_from_node), as world-space corner triples.
+std::vector<std::array<Vec3, 3>> rigid_triangles(const CharacterParts& parts, const std::vector<glm::mat4>& pose) {
+  std::vector<std::array<Vec3, 3>> out;
+  for (size_t p = 0; p < parts.parts.size(); ++p)
+    for (const MeshObject& o : parts.parts[p].meshes)
+      for (size_t t = 0; t < o.mesh.triangle_count(); ++t) {
+        std::array<Vec3, 3> tri;
+        for (int k = 0; k < 3; ++k)
+          tri[k] = Vec3(pose[static_cast<size_t>(parts.part_node[p])] * glm::vec4(o.mesh.vertex(t, k), 1.0f));
+        out.push_back(tri);
+      }
+  return out;
+}
+
+// The skins' triangles at `pose`.
+std::vector<std::array<Vec3, 3>> skinned_triangles(const CharacterParts& parts, const std::vector<glm::mat4>& pose) {
+  std::vector<std::array<Vec3, 3>> out;
+  for (const SkinnedMesh& skin : parts.skins) {
+    Mesh m = skin.bind;
+    skin.skin(pose, m);
+    for (size_t t = 0; t < m.triangle_count(); ++t) out.push_back({m.vertex(t, 0), m.vertex(t, 1), m.vertex(t, 2)});
+  }
+  return out;
+}
+
+// The largest distance from a triangle of `a` to its match in `b` (same corners in order),
+// matching each of b's triangles at most once; fails when one has no match within `eps`.
+float match_triangles(const std::vector<std::array<Vec3, 3>>& a, const std::vector<std::array<Vec3, 3>>& b,
+                      float eps) {
+  REQUIRE(a.size() <= b.size());
+  // Buckets of b by its first corner on a grid of cell 4·eps (neighbours searched too).
+  const float cell = 4.0f * eps;
+  std::map<std::array<long, 3>, std::vector<size_t>> grid;
+  auto key = [&](const Vec3& p) {
+    return std::array<long, 3>{std::lround(std::floor(p.x / cell)), std::lround(std::floor(p.y / cell)),
+                               std::lround(std::floor(p.z / cell))};
+  };
+  for (size_t i = 0; i < b.size(); ++i) grid[key(b[i][0])].push_back(i);
+  std::vector<bool> used(b.size(), false);
+  float worst = 0.0f;
+  for (size_t i = 0; i < a.size(); ++i) {
+    const std::array<long, 3> k = key(a[i][0]);
+    float best = INFINITY;
+    size_t best_j = 0;
+    for (long dx = -1; dx <= 1; ++dx)
+      for (long dy = -1; dy <= 1; ++dy)
+        for (long dz = -1; dz <= 1; ++dz) {
+          const auto it = grid.find({k[0] + dx, k[1] + dy, k[2] + dz});
+          if (it == grid.end()) continue;
+          for (size_t j : it->second) {
+            if (used[j]) continue;
+            float d = 0.0f;
+            for (int c = 0; c < 3; ++c) d = std::max(d, glm::length(a[i][c] - b[j][c]));
+            if (d < best) best = d, best_j = j;
+          }
+        }
+    INFO("triangle " << i);
+    REQUIRE(best <= eps);
+    used[best_j] = true;
+    worst = std::max(worst, best);
+  }
+  return worst;
+}
+
+}  // namespace
+
+TEST_CASE("smooth skinning: a two-bone bend gives the hand-computed vertices and normals", "[anim]") {
+  test::TempDir dir;
+  const std::string path = write_two_bone_gltf(dir);
+  Scene scene;
+  CharacterParts parts;
+  const Character arm = load_character(path, scene, &parts, Skinning::kSmooth);
+  REQUIRE(parts.skins.size() == 1);
+  CHECK(parts.parts.empty());  // the only mesh is skinned: no rigid parts
+  const SkinnedMesh& skin = parts.skins[0];
+  REQUIRE(skin.bind.positions.size() == 5);
+  REQUIRE(skin.triangle_material.size() == 3);
+  // Halfway through the clip the child is bent 45°: M_child = T(0,1,0) · Rz(45°) · T(0,−1,0).
+  Mesh posed;
+  skin.skin(arm.pose(0.5), posed);
+  const float c = std::sqrt(0.5f);
+  check_near(posed.positions[vertex_at(skin, {0, 0, 0})], {0, 0, 0});
+  check_near(posed.positions[vertex_at(skin, {1, 0, 0})], {1, 0, 0});
+  check_near(posed.positions[vertex_at(skin, {0, 2, 0})], {-c, 1 + c, 0});
+  check_near(posed.positions[vertex_at(skin, {1, 2, 0})], {0, 1 + 2 * c, 0});
+  // v4 = ½ (1, 1.5, 0) + ½ M_child (1, 1.5, 0) = ½ (1, 1.5, 0) + ½ (c − c/2, 1 + c + c/2, 0).
+  check_near(posed.positions[vertex_at(skin, {1, 1.5f, 0})], {0.5f + 0.25f * c, 0.75f + 0.5f + 0.75f * c, 0});
+  // Its normal: normalize(½ (1,0,0) + ½ (c, c, 0)) = (cos 22.5°, sin 22.5°, 0).
+  check_near(posed.normals[vertex_at(skin, {1, 1.5f, 0})], {std::cos(0.3926991f), std::sin(0.3926991f), 0});
+  check_near(posed.normals[vertex_at(skin, {0, 2, 0})], {0, 0, 1});
+  // At the bind pose (t = 0) nothing moves.
+  skin.skin(arm.pose(0.0), posed);
+  for (size_t v = 0; v < 5; ++v) check_near(posed.positions[v], skin.bind.positions[v]);
+}
+
+TEST_CASE("smooth skinning: at the bind pose the skin is the rigid split, and MS3D's one-bone skin at any pose",
+          "[anim]") {
+  for (const std::string& path : {kRobot, kDwarf}) {
+    CAPTURE(path);
+    Scene rigid_scene, smooth_scene;
+    CharacterParts rigid, smooth;
+    const Character c = load_character(path, rigid_scene, &rigid, Skinning::kRigid);
+    load_character(path, smooth_scene, &smooth, Skinning::kSmooth);
+    REQUIRE(!smooth.skins.empty());
+    // The bind pose: every bone where its inverse bind matrix puts it (M_i = identity), the
+    // other nodes at rest. The unskinned meshes stay rigid parts; the skinned ones are all in the skins.
+    std::vector<glm::mat4> rest = c.skeleton.world(c.skeleton.rest_pose());
+    for (const SkinnedMesh& skin : smooth.skins)
+      for (size_t b = 0; b < skin.bone_node.size(); ++b)
+        rest[static_cast<size_t>(skin.bone_node[b])] = glm::inverse(skin.bone_offset[b]);
+    std::vector<std::array<Vec3, 3>> smooth_tris = skinned_triangles(smooth, rest);
+    const std::vector<std::array<Vec3, 3>> smooth_rigid_parts = rigid_triangles(smooth, rest);
+    smooth_tris.insert(smooth_tris.end(), smooth_rigid_parts.begin(), smooth_rigid_parts.end());
+    Bounds3 b;
+    for (const auto& t : smooth_tris) b.extend(t[0]);
+    const float eps = 1e-5f * glm::length(b.extent());  // float rounding: M·(offset·p) vs (M·offset)·p
+    const std::vector<std::array<Vec3, 3>> rigid_tris = rigid_triangles(rigid, rest);
+    REQUIRE(rigid_tris.size() == smooth_tris.size());
+    CHECK(match_triangles(rigid_tris, smooth_tris, eps) <= eps);
+    if (path == kDwarf) {
+      // MS3D: one bone per vertex. At any pose a triangle whose three vertices hang on one
+      // bone is where the rigid split puts it; one that spans two bones the rigid split
+      // carries whole by one of them (the crack at the joint), smooth skinning stretches.
+      const std::vector<glm::mat4> pose = c.pose(1.3);
+      std::vector<std::array<Vec3, 3>> one_bone;
+      size_t spanning = 0;
+      for (const SkinnedMesh& skin : smooth.skins) {
+        Mesh m = skin.bind;
+        skin.skin(pose, m);
+        for (size_t t = 0; t < m.triangle_count(); ++t) {
+          uint32_t bones[3];
+          for (int k = 0; k < 3; ++k) {
+            const uint32_t v = m.triangles[t][k];
+            REQUIRE(skin.first_influence[v + 1] - skin.first_influence[v] == 1);
+            bones[k] = skin.influences[skin.first_influence[v]].first;
+          }
+          if (bones[0] == bones[1] && bones[1] == bones[2])
+            one_bone.push_back({m.vertex(t, 0), m.vertex(t, 1), m.vertex(t, 2)});
+          else
+            ++spanning;
+        }
+      }
+      CHECK(spanning > 0);
+      INFO(one_bone.size() << " one-bone triangles, " << spanning << " spanning two or three bones");
+      CHECK(match_triangles(one_bone, rigid_triangles(rigid, pose), eps) <= eps);
+    }
+  }
+}
+
+}  // namespace zrak

@@ -4,6 +4,7 @@
 // input is an InputError naming file and line.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -357,4 +358,117 @@ TEST_CASE("NFF primitives: cones, spheres, patches, textured triangles and movin
   aff.apply(1.5, scene);
   check_vec(scene.lights[0].position, {0, 1.5f, 0});
   check_vec(scene.lights[0].color, {0.5f, 0.5f, 0.5f});
+}
+
+// `tpa`: three keys at t = 0, 2, 4 with non-unit normals; evaluated as BART's reference does
+// (docs/bart-format.md, "Animated triangles"): clamped outside the keys, linear between the
+// pair with t_a <= t < t_b, normals normalised after. Positions and normals by hand.
+TEST_CASE("animated triangles (tpa) give the hand-computed corners at any time", "[aff]") {
+  TempDir dir;
+  const std::string text =
+      "a 0 4 5\n"
+      "fm 0.1 0.1 0.1  0.8 0.8 0.8  0 0 0  1 0 1\n"
+      "tpa 3\n"
+      "0  0 0 0  0 0 1   1 0 0  0 0 1   0 1 0  0 0 1\n"
+      "2  0 0 2  0 0 2   1 0 2  0 0 2   0 1 2  0 0 2\n"
+      "4  2 0 0  1 0 0   3 0 0  1 0 0   2 1 0  1 0 0\n"
+      // The same under a static transform: scale 2, then +1 in x (and one key alone).
+      "xs 2 2 2 0 0 1 0 1 0 0 {\n"
+      "tpa 1\n"
+      "7  0 0 0  0 0 3   1 0 0  0 0 3   0 1 0  0 0 3\n"
+      "tpa 2\n"
+      "0  0 0 0  0 0 1   1 0 0  0 0 1   0 1 0  0 0 1\n"
+      "2  0 0 2  0 0 2   1 0 2  0 0 2   0 1 2  0 0 2\n"
+      "}\n";
+  const AffScene aff = zrak::load_aff(write(dir, "tpa.aff", text));
+  // Every tpa outside an `x` block is one deforming sub-scene, placed by an identity instance.
+  REQUIRE(aff.animated_triangles.size() == 1);
+  REQUIRE(aff.animated_triangles[0].triangle_count() == 3);
+  REQUIRE(aff.scene.sub_scenes.size() == 1);
+  CHECK(aff.scene.sub_scenes[0].name == "tpa");
+  REQUIRE(aff.scene.instances.size() == 1);
+  check_mat(aff.scene.instances[0].world_from_object, glm::mat4(1.0f));
+  REQUIRE(aff.scene.sub_scenes[0].meshes.size() == 1);
+  const zrak::Mesh& mesh0 = aff.scene.sub_scenes[0].meshes[0].mesh;
+  CHECK(mesh0.positions.size() == 9);
+  CHECK(mesh0.triangles.size() == 3);
+  CHECK(aff.scene.meshes.empty());
+
+  zrak::Scene scene = aff.scene;
+  const zrak::Mesh& mesh = scene.sub_scenes[0].meshes[0].mesh;
+  const float k = 1.0f / std::sqrt(5.0f);  // normalize(0.5, 0, 1)
+  const struct {
+    double t;
+    Vec3 p0, p2, n0;                    // first triangle: corners 0 and 2, normal of corner 0
+    Vec3 q0, qn;                        // third triangle (under xs): corner 0 and its normal
+  } cases[] = {
+      {-1.0, {0, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 0}, {0, 0, 1}},   // before the first key
+      {0.0, {0, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 0}, {0, 0, 1}},
+      {1.0, {0, 0, 1}, {0, 1, 1}, {0, 0, 1}, {1, 0, 2}, {0, 0, 1}},    // halfway 0 → 2
+      {0.5, {0, 0, 0.5f}, {0, 1, 0.5f}, {0, 0, 1}, {1, 0, 1}, {0, 0, 1}},
+      {2.0, {0, 0, 2}, {0, 1, 2}, {0, 0, 1}, {1, 0, 4}, {0, 0, 1}},    // on key 2: that key
+      {3.0, {1, 0, 1}, {1, 1, 1}, {k, 0, 2 * k}, {1, 0, 4}, {0, 0, 1}},  // halfway 2 → 4
+      {4.0, {2, 0, 0}, {2, 1, 0}, {1, 0, 0}, {1, 0, 4}, {0, 0, 1}},
+      {9.0, {2, 0, 0}, {2, 1, 0}, {1, 0, 0}, {1, 0, 4}, {0, 0, 1}},    // after the last key
+  };
+  for (const auto& c : cases) {
+    INFO("t = " << c.t);
+    aff.apply(c.t, scene);
+    check_vec(mesh.positions[0], c.p0);
+    check_vec(mesh.positions[2], c.p2);
+    check_vec(mesh.normals[0], c.n0);
+    // The single-key triangle under xs: (0,0,0) → 2·(0,0,0) + (1,0,0), at every time.
+    check_vec(mesh.positions[3], {1, 0, 0});
+    check_vec(mesh.positions[4], {3, 0, 0});
+    check_vec(mesh.positions[5], {1, 2, 0});
+    check_vec(mesh.normals[3], {0, 0, 1});
+    check_vec(mesh.positions[6], c.q0);
+    check_vec(mesh.normals[6], c.qn);
+  }
+  // Normals too small to matter after interpolation still come out unit (BART's museum has
+  // them ~1e-3 long); a zero one stays zero (the renderer shades with the face normal).
+  zrak::AffTriangleKey keys[2];
+  keys[0].time = 0.0f, keys[1].time = 1.0f;
+  for (int c = 0; c < 3; ++c) {
+    keys[0].position[c] = keys[1].position[c] = Vec3(float(c), 0, 0);
+    keys[0].normal[c] = Vec3(0, 1e-3f, 0);
+    keys[1].normal[c] = Vec3(0, -1e-3f, 0);
+  }
+  Vec3 p[3], n[3];
+  zrak::evaluate_animated_triangle(keys, 2, 0.25, p, n);
+  check_vec(n[0], {0, 1, 0});
+  zrak::evaluate_animated_triangle(keys, 2, 0.5, p, n);
+  check_vec(n[0], {0, 0, 0});
+  zrak::evaluate_animated_triangle(keys, 2, 0.75, p, n);
+  check_vec(n[0], {0, -1, 0});
+}
+
+TEST_CASE("tpa inside an x block moves with the block and deforms in its space", "[aff]") {
+  TempDir dir;
+  const AffScene aff = zrak::load_aff(write(dir, "xtpa.aff",
+      "a 0 2 3\n"
+      "k slide { transl 4  -1 0 0 0 0 0 0  0 0 0 0 0 0 0  2 10 0 0 0 0 0  3 10 0 0 0 0 0 }\n"
+      "x slide {\n"
+      "p 3 0 0 0 1 0 0 0 1 0\n"
+      "tpa 2\n"
+      "0  0 0 0 0 0 1  1 0 0 0 0 1  0 1 0 0 0 1\n"
+      "2  0 0 4 0 0 1  1 0 4 0 0 1  0 1 4 0 0 1\n"
+      "}\n"));
+  REQUIRE(aff.scene.sub_scenes.size() == 2);  // the rigid `p` and the deforming `tpa`
+  CHECK(aff.scene.sub_scenes[1].name == "slide/tpa");
+  REQUIRE(aff.animated_triangles.size() == 1);
+  CHECK(aff.animated_triangles[0].sub_scene == 1);
+  REQUIRE(aff.scene.instances.size() == 2);
+  zrak::Scene scene = aff.scene;
+  aff.apply(1.0, scene);
+  // Both instances share the block's transform; the tpa vertices move inside it.
+  check_mat(scene.instances[1].world_from_object, scene.instances[0].world_from_object);
+  check_vec(scene.sub_scenes[1].meshes[0].mesh.positions[1], {1, 0, 2});
+}
+
+TEST_CASE("bad tpa input is an InputError naming file and line", "[aff]") {
+  CHECK_THAT(aff_error("tpa 0"), Contains("scene.aff:1:") && Contains("animated triangle key count"));
+  CHECK_THAT(aff_error("tpa 2\n1 0 0 0 0 0 1 1 0 0 0 0 1 0 1 0 0 0 1\n0 0 0 0 0 0 1 1 0 0 0 0 1 0 1 0 0 0 1"),
+             Contains("scene.aff:3:") && Contains("must not decrease"));
+  CHECK_THAT(aff_error("tpa 1\n0 0 0 0 0 0 1 1 0 0"), Contains("end of file"));
 }
