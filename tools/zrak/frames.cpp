@@ -62,7 +62,9 @@ FrameTimes render_frame(AnimatedScene& a, Renderer& renderer, const RenderSettin
   auto t0 = Clock::now();
   a.apply(t);
   ft.animate_ms = ms_since(t0);
-  ft.deform_ms = renderer.update_sub_scenes(a.scene.sub_scenes, a.deforming).total_ms();
+  const Renderer::DeformTimes deform = renderer.update_sub_scenes(a.scene.sub_scenes, a.deforming);
+  ft.deform_ms = deform.total_ms();
+  ft.deform_bake_ms = deform.bake_ms, ft.deform_build_ms = deform.build_ms, ft.deform_upload_ms = deform.upload_ms;
   const RayTracer::UpdateTimes update = renderer.set_instances(a.scene.instances);
   ft.tlas_ms = update.tlas_ms;
   ft.upload_ms = update.upload_ms;
@@ -76,11 +78,12 @@ FrameTimes render_frame(AnimatedScene& a, Renderer& renderer, const RenderSettin
 }
 
 void print_summary(const std::vector<FrameTimes>& frames, double total_ms, bool rebuild) {
-  std::vector<double> anim, deform, tlas, upload, update, render, flat;
+  std::vector<double> anim, deform, bake, build, up, tlas, upload, update, render, flat;
   size_t rays = 0;
   double render_total = 0.0, update_total = 0.0;
   for (const FrameTimes& f : frames) {
-    anim.push_back(f.animate_ms), deform.push_back(f.deform_ms), tlas.push_back(f.tlas_ms), upload.push_back(f.upload_ms);
+    anim.push_back(f.animate_ms), deform.push_back(f.deform_ms), bake.push_back(f.deform_bake_ms), build.push_back(f.deform_build_ms),
+        up.push_back(f.deform_upload_ms), tlas.push_back(f.tlas_ms), upload.push_back(f.upload_ms);
     update.push_back(f.update_ms()), render.push_back(f.render_ms), flat.push_back(f.rebuild_ms);
     rays += f.rays;
     render_total += f.render_ms;
@@ -99,8 +102,8 @@ void print_summary(const std::vector<FrameTimes>& frames, double total_ms, bool 
               range(anim).c_str(), median(tlas), range(tlas).c_str(), median(upload), range(upload).c_str(),
               median(update));
   if (!deform.empty() && *std::max_element(deform.begin(), deform.end()) > 0.0)
-    std::printf("    deforming sub-scenes (bake + kd-tree + upload, in the update): %.3f %s\n", median(deform),
-                range(deform).c_str());
+    std::printf("    deforming sub-scenes (in the update): bake %.3f + kd-tree %.3f + upload %.3f; total %.3f %s\n",
+                median(bake), median(build), median(up), median(deform), range(deform).c_str());
   std::printf("    render: %.1f %s\n", median(render), range(render).c_str());
   if (rebuild)
     std::printf("    one flat kd-tree rebuilt instead (bake every instance + build): %.1f %s — %.0f× the update\n",

@@ -29,6 +29,7 @@ struct FrameTimes {
   int frame = 0;
   double seconds = 0.0, animate_ms = 0.0, tlas_ms = 0.0, upload_ms = 0.0, render_ms = 0.0, rebuild_ms = 0.0;
   double deform_ms = 0.0;  // deforming sub-scenes: bake + kd-tree + upload (Renderer::update_sub_scenes)
+  double deform_bake_ms = 0.0, deform_build_ms = 0.0, deform_upload_ms = 0.0;  // its parts
   size_t rays = 0;
   double update_ms() const { return animate_ms + deform_ms + tlas_ms + upload_ms; }
 };
