@@ -65,7 +65,7 @@ catch_discover_tests(zrak_cl_tests TEST_PREFIX "cl oclgrind: " EXTRA_ARGS --warn
 # splits a value holding two, "A=1;B=2", into an ENVIRONMENT of A=1 and a stray property
 # named B=2 (these once ran at the default width so).
 catch_discover_tests(zrak_cl_tests TEST_PREFIX "cl width 1: " EXTRA_ARGS --warn NoTests
-  TEST_SPEC "renderer:*,instances:*,demos:*,preview:*,camera:*,[embree]"
+  TEST_SPEC "renderer:*,instances:*,deforming:*,demos:*,preview:*,camera:*,[embree]"
   PROPERTIES ENVIRONMENT "ZRAK_CACHE_DIR=${CMAKE_BINARY_DIR}/test-kernel-cache"
   ENVIRONMENT_MODIFICATION "ZRAK_PACKET_WIDTH=set:1")
 

@@ -64,7 +64,10 @@ TEST_CASE("deforming: a replaced sub-scene's tree gives its new triangles' hits,
     CAPTURE(round);
     // Round 0 spreads the grid (z = 1); round 1 lifts it to z = 3 (the same tree shape: in place).
     const float z = round == 0 ? 1.0f : 3.0f;
-    const SubSceneAccel spread = build_sub_scene_accel(grid(n, 1.0f, z));
+    // At packet width 1 the program's stack bounds the depth (RayTracer::replace_sub_scene).
+    KdBuildOptions options;
+    if (tracer.kd_stack() > 0) options.max_depth = tracer.kd_stack() - 1;
+    const SubSceneAccel spread = build_sub_scene_accel(grid(n, 1.0f, z), {}, options);
     if (round == 0) REQUIRE(spread.tree.nodes.size() > first_nodes);  // it must move
     tracer.replace_sub_scene(1, spread);
     tracer.set_instances(placed);
@@ -89,6 +92,14 @@ TEST_CASE("deforming: a replaced sub-scene's tree gives its new triangles' hits,
     CHECK(hits[n * n + 1].id == 1u + n * n);
     CHECK(hits[n * n + 1].t == Approx(3.0f));
     CHECK(hits[n * n + 2].id == ZK_MISS);
+  }
+  // A tree deeper than the GPU path's stack is refused there.
+  if (tracer.kd_stack() > 0) {
+    KdBuildOptions deep;
+    deep.max_depth = tracer.kd_stack() + 4;
+    const SubSceneAccel too_deep = build_sub_scene_accel(grid(n, 1.0f, 0.0f), {}, deep);
+    if (too_deep.tree.stats.depth + 1 > tracer.kd_stack())
+      CHECK_THROWS_WITH(tracer.replace_sub_scene(1, too_deep), Catch::Matchers::Contains("deeper than"));
   }
   // Another primitive count is refused.
   CHECK_THROWS_WITH(tracer.replace_sub_scene(1, build_sub_scene_accel(grid(2, 1.0f, 0.0f))),
