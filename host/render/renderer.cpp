@@ -325,6 +325,7 @@ RayTracer::UpdateTimes Renderer::set_instances(const std::vector<Instance>& inst
 Renderer::DeformTimes Renderer::update_sub_scenes(const std::vector<SubScene>& sub_scenes,
                                                   const std::vector<uint32_t>& which) {
   DeformTimes times;
+  bool changed = false;
   for (const uint32_t s : which) {
     if (s >= sub_scenes.size() || s + 1 >= geometry_spans_.size())
       throw Error("deforming sub-scene " + std::to_string(s) + " does not exist");
@@ -347,7 +348,16 @@ Renderer::DeformTimes Renderer::update_sub_scenes(const std::vector<SubScene>& s
     }
     std::vector<zk_f4> spheres;
     for (const Sphere3& sp : g.spheres) spheres.push_back({sp.center.x, sp.center.y, sp.center.z, sp.radius});
+    std::vector<zk_f4> records = positions;
+    records.insert(records.end(), normals.begin(), normals.end());
+    records.insert(records.end(), spheres.begin(), spheres.end());
+    std::vector<zk_f4>& last = deformed_[s];
+    const bool same = last.size() == records.size() &&
+                      std::memcmp(last.data(), records.data(), records.size() * sizeof(zk_f4)) == 0;
     times.bake_ms += ms_since(t0);
+    if (same) continue;
+    last = std::move(records);
+    changed = true;
     t0 = std::chrono::steady_clock::now();
     // At packet width 1 the program's traversal stack bounds the depth (RayTracer::replace_sub_scene).
     KdBuildOptions options;
@@ -367,7 +377,7 @@ Renderer::DeformTimes Renderer::update_sub_scenes(const std::vector<SubScene>& s
       times.upload_ms += ms_since(t0);
     }
   }
-  if (!which.empty()) reset_accumulation();
+  if (changed) reset_accumulation();
   return times;
 }
 

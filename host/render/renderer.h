@@ -27,6 +27,7 @@
 #include <array>
 #include <chrono>
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -96,8 +97,9 @@ class Renderer {
   // set_instances each frame: scene sub-scenes `which` (indices into `sub_scenes`, the
   // scene's) are baked again, their kd-trees rebuilt on the host and uploaded with their
   // vertices' positions and normals. Each keeps its topology: the same meshes, vertex and
-  // triangle counts, spheres and materials as at construction (else an Error). Restarts the
-  // accumulation when `which` is not empty.
+  // triangle counts, spheres and materials as at construction (else an Error). A sub-scene
+  // whose vertices and spheres are the same bytes as at its last update (a paused animation)
+  // is left alone; any other restarts the accumulation.
   struct DeformTimes {
     double bake_ms = 0.0, build_ms = 0.0, upload_ms = 0.0;  // upload: summed over the devices
     double total_ms() const { return bake_ms + build_ms + upload_ms; }
@@ -167,6 +169,9 @@ class Renderer {
     size_t vertex_base = 0, vertices = 0, triangles = 0, sphere_base = 0, spheres = 0;
   };
   std::vector<GeometrySpan> geometry_spans_;
+  // update_sub_scenes: each deforming sub-scene's last vertex records (positions, normals,
+  // spheres, one after the other), to leave unchanged ones alone.
+  std::map<uint32_t, std::vector<zk_f4>> deformed_;
   std::vector<std::unique_ptr<Device>> devices_;  // the first resolves the image
   float ray_epsilon_ = 0.0f;
 

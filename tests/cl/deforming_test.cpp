@@ -149,3 +149,29 @@ TEST_CASE("deforming: BART tpa triangles render where their hand-computed corner
     CHECK(pixel(rgb, 0, 0) == 0.0f);  // (−2.0, 2.0): outside the triangle at every time
   }
 }
+
+TEST_CASE("deforming: a deformation that did not change keeps the progressive accumulation", "[cl]") {
+  test::TempDir dir;
+  const std::string path = dir.file("still.aff");
+  std::ofstream(path) << "v from 0 0 5 at 0 0 0 up 0 1 0 angle 45 hither 1 resolution 8 8\n"
+                         "a 0 1 2\nl 0 0 5\nfm 0 0 0  1 1 1  0 0 0  1 0 1\n"
+                         "tpa 2\n"
+                         "0  -1 -1 0 0 0 1  1 -1 0 0 0 1  0 1 0 0 0 1\n"
+                         "1  -1 -1 1 0 0 1  1 -1 1 0 0 1  0 1 1 0 0 1\n";
+  AnimatedScene a = load_animated_scene(path);
+  Renderer renderer(test_cl_context(), a.scene);
+  RenderSettings s = a.scene.settings;
+  s.samples_per_pixel = 1;
+  const auto frame = [&](double t) {
+    a.apply(t);
+    renderer.update_sub_scenes(a.scene.sub_scenes, a.deforming);
+    renderer.set_instances(a.scene.instances);
+    renderer.set_camera(a.scene.camera);
+    renderer.accumulate(s);
+    return renderer.accumulated_samples();
+  };
+  CHECK(frame(0.25) == 1);
+  CHECK(frame(0.25) == 2);  // paused: the same vertices, the samples add up
+  CHECK(frame(0.5) == 1);   // moved: it starts again
+  CHECK(frame(0.5) == 2);
+}
