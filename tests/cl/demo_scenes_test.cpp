@@ -282,6 +282,9 @@ TEST_CASE("demos: robot renders, its balls orbit, and the clip changes its pose"
     const Instance& in = d.scene.instances[pc.first_instance + p];
     dwarf_bounds.extend(mesh_bounds(d.scene.sub_scenes[in.sub_scene].meshes, in.world_from_object));
   }
+  if (pc.skin_sub_scene >= 0)  // smooth skinning (the default): the skin
+    dwarf_bounds.extend(mesh_bounds(d.scene.sub_scenes[static_cast<size_t>(pc.skin_sub_scene)].meshes,
+                                    d.scene.instances[pc.skin_instance].world_from_object));
   dwarf->update(0.0, DemoInput{}, d);
   CHECK(dwarf_bounds.extent().y == Approx(3.0f).epsilon(0.05));  // the robot's height
   CHECK(dwarf_bounds.min.y == Approx(0.0f).margin(0.05));

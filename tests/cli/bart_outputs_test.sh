@@ -26,9 +26,9 @@ awk -F, -v pixels=$((w * h)) '
   function num(x) { return x ~ /^[0-9]*\.?[0-9]+$/ }
   NR == 1 { next }
   {
-    if (NF != 8) bad(NF " columns, expected 8")
+    if (NF != 9) bad(NF " columns, expected 9")
     if ($1 != NR - 2) bad("frame " $1 ", expected " NR - 2)
-    for (i = 2; i <= 8; i++) if (!num($i)) bad("column " i " is not a number >= 0")
+    for (i = 2; i <= 9; i++) if (!num($i)) bad("column " i " is not a number >= 0")
     if ($1 == 0 && $2 + 0 != 0) bad("frame 0 is not at 0 s")
     if (NR > 2) {
       step = $2 - last
