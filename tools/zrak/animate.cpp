@@ -21,7 +21,7 @@ namespace zrak::cli {
 int run_render_animation(const RenderOptions& o) {
   if (!o.frames.empty() && !o.sums.empty())
     throw Error("--sums writes one frame's pixel sums: not with --frames (give --time T)");
-  AnimatedScene a = load_animated_scene(o.input, load_options(o));
+  AnimatedScene a = load_animated_scene(o.input, load_options(o), parse_skinning(o.skinning));
   if (!a.scene.default_view.empty())
     std::printf("zrak render: the model's camera, for a scene file: \"camera\": %s\n", a.scene.default_view.c_str());
   const RenderSettings full = settings_for(a.scene, o);

@@ -31,6 +31,7 @@ struct RenderOptions {
   std::string frames;     // --frames A:B (or all): a sequence, `out` a pattern with %d
   std::string samples;    // --samples A:B: only samples A … B−1 of the --spp (tools/zrak/slice.h)
   std::string sums;       // --sums FILE: the pixel sums as a .zsum slice (docs/zsum-format.md)
+  std::string skinning = "smooth";  // --skinning: characters' skins rigid or smooth
 };
 int run_render(const RenderOptions& o);
 // Scene settings with the options' overrides.
