@@ -315,11 +315,13 @@ version_at_least() {
   [ "$(printf '%s\n%s\n' "$2" "$1" | sort -V | head -1)" = "$2" ]
 }
 
-# where_library NAME: the target's own copy, as the dynamic loader finds it.
+# where_library NAME: the target's own copy, as the dynamic loader finds it. (awk reads all of
+# ldconfig's list: leaving early could kill ldconfig with SIGPIPE, which pipefail turns into a
+# failed lookup that has already printed its line, and the loop below would print a second.)
 where_library() {
   local d
-  (ldconfig -p 2>/dev/null || /sbin/ldconfig -p 2>/dev/null) | awk -v n="$1" '$1 == n && /x86-64/ { print $NF; exit }' |
-    grep . && return 0
+  (ldconfig -p 2>/dev/null || /sbin/ldconfig -p 2>/dev/null) |
+    awk -v n="$1" '$1 == n && /x86-64/ && !found { print $NF; found = 1 }' | grep . && return 0
   for d in /usr/lib/x86_64-linux-gnu /lib/x86_64-linux-gnu /usr/lib64 /lib64 /usr/lib; do
     [ -e "$d/$1" ] && echo "$d/$1" && return 0
   done
