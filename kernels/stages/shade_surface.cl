@@ -302,6 +302,7 @@ __kernel void shade_surface(uint first, uint end, __global const DevRay* rays, _
       /* |det| of the instance's world → object map: areas in the world are object areas over it. */
       const float det = fabs(dot(inst->object_from_world[0].xyz, cross(inst->object_from_world[1].xyz, inst->object_from_world[2].xyz)));
       float world_area = 1.0f, curvature = 0.0f;
+      float lod = -INFINITY; /* a sphere's: its uvs are all 0 (uv area 0: level 0) */
       float2 uv0 = (float2)(0.0f), uv1 = (float2)(0.0f), uv2 = (float2)(0.0f);
       if (prim < inst->tri_count) {
         const uint4 tri = triangles[inst->tri_base + prim];
@@ -316,6 +317,7 @@ __kernel void shade_surface(uint first, uint end, __global const DevRay* rays, _
         uv0 = uvs[tri.x], uv1 = uvs[tri.y], uv2 = uvs[tri.z];
         uv = w0 * uv0 + hit.u * uv1 + hit.v * uv2;
         world_area = length(ng) / det; /* the cofactor map: det(M) M^-T (p1 - p0) × (p2 - p0) */
+        lod = zk_cone_lod(uv0, uv1, uv2, world_area, cone_width, dot(normalize(ng), d) / length(d));
         /* A normal map (glTF's normalTexture) tilts the shading normal in the tangent frame of the
          * sub-scene's space, before it goes to the world: n' = x·t + y·b + z·n with (x, y, z) =
          * (2·texel - 1) · (scale, scale, 1), t made normal to n, b = w · (n × t). Vertices without
@@ -331,8 +333,7 @@ __kernel void shade_surface(uint first, uint end, __global const DevRay* rays, _
             if (dot(t, t) > 1e-12f) {
               t = normalize(t);
               const float3 b = (w0 * t0.w + hit.u * t1.w + hit.v * t2.w < 0.0f ? -1.0f : 1.0f) * cross(n, t);
-              /* At the hit's level of detail (as sp.lod below: a minified map must not sparkle). */
-              const float lod = zk_cone_lod(uv0, uv1, uv2, world_area, cone_width, dot(normalize(ng), d) / length(d));
+              /* At the hit's level of detail: a minified map must not sparkle. */
               float3 c = 2.0f * zk_material_sample(m->normal_map, textures, texels, uv, lod) - 1.0f;
               c.x *= m->normal_map.value.x;
               c.y *= m->normal_map.value.x;
@@ -350,8 +351,7 @@ __kernel void shade_surface(uint first, uint end, __global const DevRay* rays, _
       ng = normalize(ng);
       ns = normalize(ns);
       sp.entering = dot(ng, d) < 0.0f; /* from the side the geometric normal points to */
-      /* A sphere's uvs are all 0 (uv0 … uv2 too: uv area 0, lod -inf, level 0). */
-      sp.lod = zk_cone_lod(uv0, uv1, uv2, world_area, cone_width, dot(ng, d) / length(d));
+      sp.lod = lod;
       sp.cone_width = cone_width;
       sp.curvature = sp.entering ? curvature : -curvature;
       if (dot(ng, d) > 0.0f) ng = -ng;
@@ -359,7 +359,6 @@ __kernel void shade_surface(uint first, uint end, __global const DevRay* rays, _
       sp.p = p, sp.ng = ng, sp.ns = ns, sp.d = d, sp.v = -normalize(d), sp.uv = uv;
       sp.weight = weight, sp.path = path;
 
-      const float lod = sp.lod;
       sp.kd_c = zk_material_scalar(m->kd, textures, texels, uv, lod) * zk_material_rgb(m->color, textures, texels, uv, lod);
       sp.ks = zk_material_scalar(m->ks, textures, texels, uv, lod);
       sp.shininess = zk_material_scalar(m->shininess, textures, texels, uv, lod);
